@@ -4,6 +4,7 @@
 #   scripts/run-tests.sh --sanitize   the math library's suite under ASan+UBSan, DDS off, in build-asan/
 #                                     (optimised with -O1 and without the Monte Carlo studies, label
 #                                     "study": those run in the full suite; under ASan they take ~15 min)
+# Both build with line tables only (-g1): full -g costs 2x the compile time here (variable tracking).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/install-deps.sh"
@@ -15,7 +16,7 @@ if [[ "${1:-}" == "--sanitize" ]]; then
   gen=()
   command -v ninja >/dev/null 2>&1 && [[ ! -f "$dir/CMakeCache.txt" ]] && gen=(-G Ninja)
   cmake -S "$root" -B "$dir" "${gen[@]}" -DTADDS_WARNINGS_AS_ERRORS=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DTADDS_SANITIZE=address,undefined -DTADDS_WITH_DDS=OFF \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DTADDS_SANITIZE=address,undefined -DTADDS_WITH_DDS=OFF \
     -DTADDS_BUILD_BENCHMARKS=OFF
   labels='^(core|sim|denoise|filter|pipeline|io)$'
   targets=(tadds $(grep -ho 'tadds_add_test(NAME [a-z_0-9]*' "$root"/tests/{core,sim,denoise,filter,pipeline,io}/CMakeLists.txt |
@@ -26,7 +27,9 @@ if [[ "${1:-}" == "--sanitize" ]]; then
   ctest -j "$jobs" --output-on-failure --timeout 900 -L "$labels" -E '_NOT_BUILT$'
 else
   dir=$root/build
-  "$root/scripts/build.sh" "$dir"
+  # Line tables only (-g1): enough for backtraces and failure reports, and full -g's variable
+  # tracking doubles the compile time of the Eigen-heavy filter code (62 s vs 39 s per engine).
+  "$root/scripts/build.sh" "$dir" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG"
   cd "$dir"
   ctest -j "$jobs" --output-on-failure --timeout 900
 fi
