@@ -125,15 +125,7 @@ void BM_AlignerOffline(benchmark::State& state) {
   for (auto _ : state) {
     pipeline::Aligner a(cfg);
     a.set_estimate_callback([&](const pipeline::AlignmentEstimate&) { ++estimates; });
-    std::size_t i = 0, j = 0;
-    while (i < nav.size() || j < imu.size()) {
-      if (j >= imu.size() || (i < nav.size() && nav[i].stamp_ns <= imu[j].stamp_ns)) {
-        a.push_nav(nav[i++]);
-      } else {
-        a.push_imu(imu[j++]);
-      }
-    }
-    a.finish();
+    pipeline::run_offline(a, nav, imu);
   }
   benchmark::DoNotOptimize(estimates);
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * imu.size()));

@@ -493,4 +493,16 @@ const AlignerConfig& Aligner::config() const {
   return impl_->cfg;
 }
 
+void run_offline(Aligner& a, const std::vector<core::NavSample>& nav, const std::vector<core::ImuIncrement>& imu) {
+  std::size_t i = 0, j = 0;
+  while (i < nav.size() || j < imu.size()) {
+    if (j >= imu.size() || (i < nav.size() && nav[i].stamp_ns <= imu[j].stamp_ns)) {
+      a.push_nav(nav[i++]);
+    } else {
+      a.push_imu(imu[j++]);
+    }
+  }
+  a.finish();
+}
+
 }  // namespace tadds::pipeline

@@ -19,19 +19,6 @@ namespace {
 
 using core::Vec3;
 
-/// Pushes MINS and SIMU samples in time-stamp order (MINS first on equal stamps).
-void drive(pipeline::Aligner& a, const std::vector<core::NavSample>& nav, const std::vector<core::ImuIncrement>& imu) {
-  std::size_t i = 0, j = 0;
-  while (i < nav.size() || j < imu.size()) {
-    if (j >= imu.size() || (i < nav.size() && nav[i].stamp_ns <= imu[j].stamp_ns)) {
-      a.push_nav(nav[i++]);
-    } else {
-      a.push_imu(imu[j++]);
-    }
-  }
-  a.finish();
-}
-
 void run_variant(const MonteCarloConfig& cfg, const VariantSpec& v, const sim::SimResult& sr, RunSeries& out) {
   pipeline::AlignerConfig ac = aligner_config_for(cfg.scenario, cfg.station, v.variant, v.model, v.denoise, v.tuning);
   ac.output_rate_hz = cfg.eval_rate_hz;
@@ -81,7 +68,7 @@ void run_variant(const MonteCarloConfig& cfg, const VariantSpec& v, const sim::S
     out.nees.push_back(llt.info() == Eigen::Success ? err.dot(llt.solve(err)) : std::nan(""));
     out.nees_dof = n;
   });
-  drive(a, sr.mins, sr.simu[cfg.station].imu);
+  pipeline::run_offline(a, sr.mins, sr.simu[cfg.station].imu);
   out.final_estimate = a.estimate();
   out.counters = a.counters();
 }

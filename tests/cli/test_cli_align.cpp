@@ -72,15 +72,7 @@ pipeline::AlignmentEstimate in_process(const std::string& variant) {
   const auto imu = io::read_imu_csv(f.imu.string());
   pipeline::AlignmentEstimate last;
   a.set_estimate_callback([&](const pipeline::AlignmentEstimate& e) { last = e; });
-  std::size_t i = 0, j = 0;
-  while (i < nav.size() || j < imu.size()) {
-    if (j >= imu.size() || (i < nav.size() && nav[i].stamp_ns <= imu[j].stamp_ns)) {
-      a.push_nav(nav[i++]);
-    } else {
-      a.push_imu(imu[j++]);
-    }
-  }
-  a.finish();
+  pipeline::run_offline(a, nav, imu);
   return last;
 }
 

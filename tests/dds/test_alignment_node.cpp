@@ -84,15 +84,7 @@ pipeline::AlignerConfig config_of(const sim::Scenario& sc, std::uint32_t id, dou
 pipeline::AlignmentEstimate offline(const sim::SimResult& r, std::size_t station, const pipeline::AlignerConfig& c) {
   pipeline::Aligner a(c);
   const auto& imu = r.simu[station].imu;
-  std::size_t i = 0, k = 0;
-  while (i < r.mins.size() || k < imu.size()) {
-    if (i < r.mins.size() && (k == imu.size() || r.mins[i].stamp_ns <= imu[k].stamp_ns)) {
-      a.push_nav(r.mins[i++]);
-    } else {
-      a.push_imu(imu[k++]);
-    }
-  }
-  a.finish();
+  pipeline::run_offline(a, r.mins, imu);
   return a.estimate();
 }
 

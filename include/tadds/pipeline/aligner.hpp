@@ -40,6 +40,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "tadds/core/mechanization.hpp"
 #include "tadds/core/types.hpp"
@@ -177,6 +178,12 @@ class Aligner {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// The offline pipeline on recorded data: pushes the MINS and SIMU samples merged by time stamp
+/// (MINS first at equal stamps, so a SIMU sample finds the solution of its own instant), then
+/// finish(). Rejected samples are counted by the Aligner as in a live run. The Monte Carlo study,
+/// the benchmarks and the tests use it; `tadds align --offline` streams its files by the same rule.
+void run_offline(Aligner& a, const std::vector<core::NavSample>& nav, const std::vector<core::ImuIncrement>& imu);
 
 /// Resolves kAuto for a variant.
 StateModel resolve_state_model(filter::Variant v, StateModel m);
