@@ -426,7 +426,10 @@ TEST(AlignmentNode, MinsStoppedFiveSecondsFlagsCoastsAndRecovers) {
   ASSERT_TRUE(pub.simu[1]->writer().wait_for_readers(1, 10s));
   PublishPlan plan;
   plan.skip_nav = [](const core::NavSample& n) { return n.stamp_ns >= s_to_ns(40.0) && n.stamp_ns < s_to_ns(45.0); };
-  plan.speed = 100.0;  // streams in step, as live
+  // Streams in step, as live. The node waits mins_wait_s = 1 s of SIMU time for MINS data before it
+  // coasts: at 25x that is 40 ms of wall time a loaded machine may delay the MINS stream by (at 100x,
+  // 10 ms, it failed once in a parallel ctest run).
+  plan.speed = 25.0;
   publish(pub, run.r, plan);
   wait_all_taken(*node.node, run.r.simu[0].imu.size(), run.r.mins.size() - 500);
   node.node->finish();
