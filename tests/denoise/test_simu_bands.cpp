@@ -1,8 +1,6 @@
-// Vibration-band and motion-band figures of the streaming denoiser on SIMU-like data.
-//
-// The signal comes from synthetic_simu() below, not yet from the flight/sensor simulator
-// (tadds::sim, being written on another branch): swap its body for sim::simulate() once that
-// exists; the measurements only need the measured stream and its motion-only truth.
+// Vibration-band and motion-band figures of the streaming denoiser, on the flight/sensor
+// simulator's SIMU data (OnTheSimulatorsSimuData) and on SIMU-like synthetic data with probe tones
+// (synthetic_simu() below: tones at chosen frequencies give the gain per frequency).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,6 +9,7 @@
 #include <unsupported/Eigen/FFT>
 
 #include "tadds/denoise/streaming.hpp"
+#include "tadds/sim/simulate.hpp"
 #include "test_signals.hpp"
 
 using namespace tadds;
@@ -190,6 +189,97 @@ TEST(SimuBands, VibrationBandPowerFallsAndMotionTonesKeepTheirAmplitude) {
     }
     std::cout << "\n";
     EXPECT_GT(factor, 1e6) << "channel " << c;  // measured: 1e8 (gyros), 2e10 (accelerometers)
+  }
+}
+
+/// Hann-windowed spectrum of e over [from, to).
+static std::vector<std::complex<double>> hann_spectrum(const std::vector<double>& e, std::size_t from, std::size_t to) {
+  const std::size_t n = to - from;
+  std::vector<double> x(n);
+  for (std::size_t i = 0; i < n; ++i)
+    x[i] = e[from + i] * (0.5 - 0.5 * std::cos(2 * kPi * static_cast<double>(i) / static_cast<double>(n)));
+  Eigen::FFT<double> fft;
+  std::vector<std::complex<double>> spec;
+  fft.fwd(spec, x);
+  return spec;
+}
+
+// The measurement on the simulator's data: the default scenario (C-manoeuvre, Table 4
+// sensors, flexure, vibration modes at 8/20 Hz angular and 12/25 Hz linear) through the streaming
+// denoiser at 200 Hz settings. Same scenario and seed with the vibration switched off gives the
+// motion the SIMU measures (manoeuvre + flexure; the random streams are independent per process,
+// so flexure, biases and noise are the same draws).
+//  - motion gain per band = Re(sum Y conj(M)) / sum |M|^2 over the band's bins, DC excluded: the
+//    gain the output applies to the motion (vibration and noise are uncorrelated with it);
+//  - vibration: power of (output - motion) over (input - motion) in bands around the modes.
+TEST(SimuBands, OnTheSimulatorsSimuData) {
+  const sim::Scenario with_vib = sim::default_scenario();
+  sim::Scenario no_vib = with_vib;
+  for (auto& st : no_vib.simu) st.vibration = {};
+  const std::uint64_t seed = 20261216;
+  const sim::SimResult a = sim::simulate(with_vib, seed), b = sim::simulate(no_vib, seed);
+  const auto& measured = a.simu[0].imu;
+  const auto& motion = b.simu[0].imu_ideal;
+  const auto out = stream(StreamingConfig::for_rate(200.0), measured);
+  ASSERT_EQ(out.size(), measured.size());
+  const double fs = 200.0;
+  const std::size_t from = 1000, to = out.size() - 1000;  // away from the record ends (5 s)
+  const std::size_t n = to - from;
+  const std::vector<std::pair<double, double>> sub_gyro = {{0, 1}, {1, 3}, {3, 5}, {5, 10}},
+                                               sub_accel = {{0, 1}, {1, 3}, {3, 5}};
+  for (int c = 0; c < 6; ++c) {
+    const bool gyro = c < 3;
+    const double f_motion = gyro ? 10.0 : 5.0;  // the motion band
+    const auto x = test::channel(measured, c), y = test::channel(out, c), m = test::channel(motion, c);
+    const auto X = hann_spectrum(x, from, to), Y = hann_spectrum(y, from, to), M = hann_spectrum(m, from, to);
+    auto gain = [&](double lo, double hi, double* share = nullptr) {
+      double num = 0.0, den = 0.0, all = 0.0;
+      for (std::size_t k = 1; k <= n / 2; ++k) {
+        const double f = static_cast<double>(k) * fs / static_cast<double>(n);
+        if (f <= f_motion) all += std::norm(M[k]);
+        if (f > lo && f <= hi) {
+          num += (Y[k] * std::conj(M[k])).real();
+          den += std::norm(M[k]);
+        }
+      }
+      if (share) *share = den / all;
+      return num / den;
+    };
+    auto err_power_ratio = [&](double lo, double hi) {
+      double p_in = 0.0, p_out = 0.0;
+      for (std::size_t k = 1; k <= n / 2; ++k) {
+        const double f = static_cast<double>(k) * fs / static_cast<double>(n);
+        if (f >= lo && f <= hi) {
+          p_in += std::norm(X[k] - M[k]);
+          p_out += std::norm(Y[k] - M[k]);
+        }
+      }
+      return p_in / p_out;
+    };
+    const double g_band = gain(0.0, f_motion);
+    std::cout << "FIGURE simulator " << (gyro ? "gyro" : "accel") << " axis " << c % 3 << ": motion gain 0-" << f_motion
+              << " Hz " << g_band << " (";
+    for (const auto& sb : gyro ? sub_gyro : sub_accel) {
+      double share = 0.0;
+      const double g = gain(sb.first, sb.second, &share);
+      std::cout << sb.first << "-" << sb.second << " Hz: " << g << " at " << share << " of the motion power; ";
+    }
+    // Vibration: gyros see the 20 Hz angular mode above their band and the 8 Hz one inside it;
+    // accelerometers see the 12 and 25 Hz linear modes (both above their 5 Hz band).
+    const double vib_hi = gyro ? err_power_ratio(15.0, 30.0) : err_power_ratio(10.0, 30.0);
+    std::cout << "); vibration error power reduced by " << vib_hi << " (" << 10 * std::log10(vib_hi) << " dB) in "
+              << (gyro ? "15-30" : "10-30") << " Hz";
+    if (gyro) {
+      const double vib_8 = err_power_ratio(6.0, 10.0);
+      std::cout << ", by " << vib_8 << " in 6-10 Hz (the 8 Hz mode, inside the gyro motion band)";
+    }
+    std::cout << "\n";
+    // Measured (seed 20261216): whole band 0.9983-1.0001; 0-1 Hz within 5.3e-4; vibration reduced
+    // 26-28x (gyros, 15-30 Hz) and 166-741x (accelerometers, 10-30 Hz). Above 1.5 Hz (accelerometers)
+    // and 5 Hz (gyros) the gain falls (docs/denoise.md): that motion is < 0.7 % of the band's power.
+    EXPECT_NEAR(g_band, 1.0, 0.01) << "channel " << c;
+    EXPECT_NEAR(gain(0.0, 1.0), 1.0, 0.002) << "channel " << c;
+    EXPECT_GT(vib_hi, gyro ? 10.0 : 50.0) << "channel " << c;
   }
 }
 
