@@ -60,10 +60,12 @@ TEST(QosProfiles, ProjectFileHasEveryProfileTheRolesUse) {
                         std::string("tadds.participant.shm"), std::string("tadds.participant.loopback_udp")})
     EXPECT_TRUE(q.has(dds::ProfileKind::participant, p)) << p;
   for (const auto& p : {n.imu_writer, n.nav_writer, n.alignment_writer, std::string("tadds.imu.reliable.writer"),
-                        std::string("tadds.imu.100hz.writer"), std::string("tadds.nav.lossless.writer")})
+                        std::string("tadds.imu.100hz.writer"), std::string("tadds.imu.low_latency.writer"),
+                        std::string("tadds.nav.lossless.writer")})
     EXPECT_TRUE(q.has(dds::ProfileKind::data_writer, p)) << p;
   for (const auto& p : {n.imu_reader, n.nav_reader, n.alignment_reader, std::string("tadds.imu.reliable.reader"),
-                        std::string("tadds.imu.100hz.reader"), std::string("tadds.nav.lossless.reader")})
+                        std::string("tadds.imu.100hz.reader"), std::string("tadds.imu.low_latency.reader"),
+                        std::string("tadds.nav.lossless.reader")})
     EXPECT_TRUE(q.has(dds::ProfileKind::data_reader, p)) << p;
 }
 
@@ -76,6 +78,17 @@ TEST(QosProfiles, ProfilesCarryTheDocumentedPolicies) {
   EXPECT_EQ(w.history().kind, dds::fdds::KEEP_LAST_HISTORY_QOS);
   EXPECT_EQ(w.deadline().period.seconds, 0);
   EXPECT_EQ(w.deadline().period.nanosec, 15'000'000U);  // 3 periods at 200 Hz
+  // The low-latency variant is the same stream without the deadline (on both ends, so they match).
+  ASSERT_EQ(p.publisher()->get_datawriter_qos_from_profile("tadds.imu.low_latency.writer", w),
+            ReturnCode_t::RETCODE_OK);
+  EXPECT_EQ(w.reliability().kind, dds::fdds::BEST_EFFORT_RELIABILITY_QOS);
+  EXPECT_EQ(w.history().depth, 32);
+  EXPECT_EQ(w.deadline().period, eprosima::fastrtps::c_TimeInfinite);
+  dds::fdds::DataReaderQos r;
+  ASSERT_EQ(p.subscriber()->get_datareader_qos_from_profile("tadds.imu.low_latency.reader", r),
+            ReturnCode_t::RETCODE_OK);
+  EXPECT_EQ(r.deadline().period, eprosima::fastrtps::c_TimeInfinite);
+  EXPECT_EQ(r.resource_limits().max_instances, 256);
   ASSERT_EQ(p.publisher()->get_datawriter_qos_from_profile("tadds.nav.writer", w), ReturnCode_t::RETCODE_OK);
   EXPECT_EQ(w.reliability().kind, dds::fdds::RELIABLE_RELIABILITY_QOS);
   EXPECT_EQ(w.durability().kind, dds::fdds::TRANSIENT_LOCAL_DURABILITY_QOS);
