@@ -54,6 +54,14 @@ TEST(LatencyTypes, SpecsAndErrors) {
   EXPECT_EQ(ddl::parse_type_spec("ping:1000").short_name(), "LatencyPing1000");
   EXPECT_EQ(ddl::parse_type_spec("alignment").idl_name(), "tadds::AlignmentState");
   EXPECT_EQ(ddl::parse_type_spec("nav").project_qos_set(), "tadds.nav");
+  // The project's variants of a type's set count as its own (role tadds); other sets do not.
+  const auto imu = ddl::parse_type_spec("imu");
+  EXPECT_TRUE(imu.is_project_qos_set("tadds.imu"));
+  EXPECT_TRUE(imu.is_project_qos_set("tadds.imu.low_latency"));
+  EXPECT_FALSE(imu.is_project_qos_set("tadds.imux"));
+  EXPECT_FALSE(imu.is_project_qos_set("tadds.latency.best_effort"));
+  EXPECT_FALSE(imu.is_project_qos_set("tadds.nav"));
+  EXPECT_FALSE(ddl::parse_type_spec("ping:88").is_project_qos_set("tadds.imu"));
   EXPECT_NE(error_of([] { ddl::parse_type_spec("ping:8"); }).find("16.."), std::string::npos);
   EXPECT_NE(error_of([] { ddl::parse_type_spec("ping:x"); }).find("ping:x"), std::string::npos);
   EXPECT_NE(error_of([] { ddl::parse_type_spec("imus"); }).find("unknown type 'imus'"), std::string::npos);

@@ -70,6 +70,12 @@ std::string TypeSpec::project_qos_set() const {
   return "";
 }
 
+bool TypeSpec::is_project_qos_set(const std::string& set) const {
+  if (!is_tadds_type()) return false;
+  const std::string p = project_qos_set();
+  return set == p || set.rfind(p + ".", 0) == 0;
+}
+
 std::size_t latency_ping_overhead() {
   tadds::LatencyPing p;
   tadds::LatencyPingPubSubType t;
