@@ -3,7 +3,8 @@
 #   A-fixed  the tadds topics with their own profiles, UDPv4 / SHM / intra-process, 200 Hz
 #   A-flat   the same matrix flat out
 #   B-qos    the QoS matrix on ImuSample (and LatencyPing 88 B) over UDPv4 and SHM, flat out
-# Each run measures its own baselines; compare only within a run. About 8 minutes on 2 cores.
+#   C-imu-fixed, C-imu-flat  ImuSample with tadds.imu and with tadds.imu.low_latency (no deadline)
+# Each run measures its own baselines; compare only within a run. About 11 minutes on 2 cores.
 #   scripts/latency-figures.sh [DIR] [extra `tadds latency run` options...]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -21,3 +22,9 @@ mkdir -p "$dir"
   --qos auto,tadds.latency.best_effort,tadds.latency.best_effort.deadline,tadds.latency.reliable,tadds.latency.reliable.depth_100,tadds.latency.reliable.keep_all,tadds.latency.reliable.transient_local,tadds.latency.reliable.async,tadds.latency.datasharing \
   --mode flat --samples 20000 --rounds 4 --warmup 200 --out-dir "$dir/B-qos" --quiet "$@" \
   | tee "$dir/B-qos.txt"
+"$tadds" latency run --transports udp,shm,intraprocess --types imu --qos tadds.imu,tadds.imu.low_latency \
+  --mode fixed --rate-hz 200 --samples 2000 --rounds 4 --warmup 50 --out-dir "$dir/C-imu-fixed" --quiet "$@" \
+  | tee "$dir/C-imu-fixed.txt"
+"$tadds" latency run --transports udp,shm,intraprocess --types imu --qos tadds.imu,tadds.imu.low_latency \
+  --mode flat --samples 40000 --rounds 8 --warmup 200 --out-dir "$dir/C-imu-flat" --quiet "$@" \
+  | tee "$dir/C-imu-flat.txt"
