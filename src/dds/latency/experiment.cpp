@@ -157,9 +157,7 @@ class CaseBuilder {
 
     auto& i = c.info;
     i.name = name;
-    i.role = is_baseline                                           ? lat::Role::baseline_dds
-             : ty.is_project_qos_set(set) ? lat::Role::tadds
-                                          : lat::Role::matrix;
+    i.role = is_baseline ? lat::Role::baseline_dds : ty.is_project_qos_set(set) ? lat::Role::tadds : lat::Role::matrix;
     i.type = ty.idl_name();
     i.payload_bytes = serialized_size(ty);
     i.placement = tr.in_process ? "in-process" : "inter-process";
