@@ -42,16 +42,15 @@ struct EarthAt {
   Vec3 g;
 };
 
+// The earth model (earth.hpp) at one point of the predictor-corrector step.
 EarthAt earth_at(double lat, double h, const Vec3& v) {
-  const double s = std::sin(lat), c = std::cos(lat);
-  const double w2 = 1.0 - wgs84::kE2 * s * s;
-  const double w = std::sqrt(w2);
+  const EarthRadii r = earth_radii(lat);
   EarthAt e;
-  e.rm_h = wgs84::kA_m * (1.0 - wgs84::kE2) / (w2 * w) + h;
-  e.rn_h = wgs84::kA_m / w + h;
-  e.w_ie = Vec3(wgs84::kOmegaIe_radps * c, 0.0, -wgs84::kOmegaIe_radps * s);
-  e.w_en = Vec3(v.y() / e.rn_h, -v.x() / e.rm_h, -v.y() * (s / c) / e.rn_h);
-  e.g = Vec3(0.0, 0.0, normal_gravity(lat, h));
+  e.rm_h = r.rm_m + h;
+  e.rn_h = r.rn_m + h;
+  e.w_ie = omega_ie_n(lat);
+  e.w_en = omega_en_n(lat, h, v);
+  e.g = gravity_n(lat, h);
   return e;
 }
 
