@@ -94,16 +94,6 @@ int run_pipeline(PipelineOptions o) {
     const std::string exe = std::filesystem::read_symlink("/proc/self/exe", ec).string();
     std::vector<std::string> argv = {exe,
                                      "align",
-                                     "--domain",
-                                     std::to_string(o.dds.domain),
-                                     "--qos-participant",
-                                     o.dds.profiles.participant,
-                                     "--imu-topic",
-                                     o.dds.topics.imu,
-                                     "--nav-topic",
-                                     o.dds.topics.nav,
-                                     "--alignment-topic",
-                                     o.dds.topics.alignment,
                                      "--qos-imu-reader",
                                      o.dds.profiles.imu_reader,
                                      "--qos-nav-reader",
@@ -113,7 +103,8 @@ int run_pipeline(PipelineOptions o) {
                                      "--variant",
                                      o.variant,
                                      "--exit-when-done"};
-    if (!o.dds.qos_file.empty()) argv.insert(argv.end(), {"--qos-file", o.dds.qos_file});
+    const auto common = dds_args(o.dds);
+    argv.insert(argv.end(), common.begin(), common.end());
     const std::string log =
         (std::filesystem::temp_directory_path() / ("tadds-latency-pipeline-" + tag + ".log")).string();
     sup.spawn("align", argv, log);

@@ -97,16 +97,6 @@ std::string self_exe() {
   return p.string();
 }
 
-std::vector<std::string> dds_args(const RunOptions& o) {
-  std::vector<std::string> a = {"--domain",          std::to_string(o.dds.domain),
-                                "--qos-participant", o.dds.profiles.participant,
-                                "--imu-topic",       o.dds.topics.imu,
-                                "--nav-topic",       o.dds.topics.nav,
-                                "--alignment-topic", o.dds.topics.alignment};
-  if (!o.dds.qos_file.empty()) a.insert(a.end(), {"--qos-file", o.dds.qos_file});
-  return a;
-}
-
 std::vector<std::string> scenario_args(const RunOptions& o, bool with_seed) {
   std::vector<std::string> a;
   if (!o.scenario.path.empty()) a.insert(a.end(), {"--scenario", o.scenario.path});
@@ -166,7 +156,7 @@ int run_run(const RunOptions& o) {
   const std::string imu_r = o.reliable ? "tadds.imu.reliable.reader" : o.dds.profiles.imu_reader;
   const std::string nav_w = o.reliable ? "tadds.nav.lossless.writer" : o.dds.profiles.nav_writer;
   const std::string nav_r = o.reliable ? "tadds.nav.lossless.reader" : o.dds.profiles.nav_reader;
-  const auto common = dds_args(o);
+  const auto common = dds_args(o.dds);
   std::vector<std::string> align = {
       exe,       "align",       "--exit-when-done",           "--out-dir",        dir.string(), "--variant",
       o.variant, "--mins-wait", fmt::format("{}", mins_wait), "--qos-imu-reader", imu_r,        "--qos-nav-reader",

@@ -20,4 +20,14 @@ void add_profile_option(CLI::App& sub, const std::string& flag, std::string& pro
   sub.add_option(flag, profile, what + " QoS profile name")->capture_default_str();
 }
 
+std::vector<std::string> dds_args(const DdsOptions& opts) {
+  std::vector<std::string> a = {"--domain",          std::to_string(opts.domain),
+                                "--qos-participant", opts.profiles.participant,
+                                "--imu-topic",       opts.topics.imu,
+                                "--nav-topic",       opts.topics.nav,
+                                "--alignment-topic", opts.topics.alignment};
+  if (!opts.qos_file.empty()) a.insert(a.end(), {"--qos-file", opts.qos_file});
+  return a;
+}
+
 }  // namespace tadds::cli

@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <string>
+#include <vector>
 
 #include "tadds/dds/topics.hpp"
 
@@ -21,5 +22,8 @@ void add_dds_options(CLI::App& sub, DdsOptions& opts);
 /// Only --qos-file and --domain (for tools that choose profiles and topics their own way).
 void add_qos_file_and_domain(CLI::App& sub, DdsOptions& opts);
 void add_profile_option(CLI::App& sub, const std::string& flag, std::string& profile, const std::string& what);
+/// The options of add_dds_options() as arguments for a child `tadds` process (--domain,
+/// --qos-participant, the topics, and --qos-file when one was given); endpoint profiles not included.
+std::vector<std::string> dds_args(const DdsOptions& opts);
 
 }  // namespace tadds::cli
