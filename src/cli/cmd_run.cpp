@@ -291,13 +291,19 @@ void register_run(CLI::App& app, Context& ctx) {
   sub->add_option("--out", o->out_dir, "run directory (logs, states, truth, plots)")->capture_default_str();
   sub->add_option("--mins-wait", o->mins_wait_s, "alignment's wait for MINS data [s of SIMU time] (0: from --speed)")
       ->capture_default_str();
-  sub->add_flag("--reliable", o->reliable,
-                "reliable IMU and lossless navigation profiles (nothing lost; the result equals --offline's)");
+  auto* reliable =
+      sub->add_flag("--reliable", o->reliable,
+                    "reliable IMU and lossless navigation profiles (nothing lost; the result equals --offline's)");
   sub->add_flag("!--no-plots", o->plots, "do not draw the PNG plots");
   sub->add_option("--python", o->python, "Python 3 with matplotlib for the plots")->capture_default_str();
   sub->add_option("--timeout", o->timeout_s, "give up (and stop the children) after this many seconds")
       ->capture_default_str();
   add_dds_options(*sub, o->dds);
+  // The IMU link's profiles, e.g. tadds.imu.low_latency.writer/.reader (no deadline). --reliable
+  // chooses its own and does not mix with these.
+  add_profile_option(*sub, "--qos-imu-writer", o->dds.profiles.imu_writer, "ImuSample writer (the simu process)");
+  add_profile_option(*sub, "--qos-imu-reader", o->dds.profiles.imu_reader, "ImuSample reader (the align process)");
+  for (const char* f : {"--qos-imu-writer", "--qos-imu-reader"}) sub->get_option(f)->excludes(reliable);
   sub->callback([o, &ctx] { ctx.exit_code = run_run(*o); });
 }
 
