@@ -49,10 +49,14 @@ void BM_Propagate(benchmark::State& state) {
   q.gyro_radps_rthz.setConstant(8.7e-6);
   q.flex_rw_rad_rts.setConstant(1e-3);
   q.flex_tau_s.setConstant(0.47);
+  q.flex2_beta_per_s.setConstant(6.7);  // used by the 24/30-state layouts only
+  q.flex2_noise_radps2_rthz.setConstant(1e-2);
+  q.lever_flex_beta_per_s.setConstant(3.0);
+  q.lever_flex_noise_mps2_rthz.setConstant(0.05);
   for (auto _ : state) {
     const auto top = filter::ProcessModel<L>::jacobian_top(in);
     const auto qc = filter::ProcessModel<L>::noise_cov(in.C_bn, q);
-    f.propagate(filter::ProcessModel<L>::discretise(top, qc, 0.005, q.flex_tau_s));
+    f.propagate(filter::ProcessModel<L>::discretise(top, qc, 0.005, q));
     benchmark::DoNotOptimize(f.P().data());
   }
   state.SetItemsProcessed(state.iterations());
@@ -60,6 +64,7 @@ void BM_Propagate(benchmark::State& state) {
 BENCHMARK(BM_Propagate<filter::LayoutV>);
 BENCHMARK(BM_Propagate<filter::LayoutVAtt18>);
 BENCHMARK(BM_Propagate<filter::LayoutVAtt>);
+BENCHMARK(BM_Propagate<filter::LayoutVAtt30>);
 
 // One velocity-matching update: z, h, H, Joseph update.
 template <class L>
@@ -83,6 +88,7 @@ void BM_VelocityUpdate(benchmark::State& state) {
 }
 BENCHMARK(BM_VelocityUpdate<filter::LayoutV>);
 BENCHMARK(BM_VelocityUpdate<filter::LayoutVAtt>);
+BENCHMARK(BM_VelocityUpdate<filter::LayoutVAtt30>);
 
 // One attitude-matching update: Z_obs, exact rotation-vector reading, h, H (SO(3) Jacobians), Joseph update.
 template <class L>
@@ -106,6 +112,7 @@ void BM_AttitudeUpdate(benchmark::State& state) {
 }
 BENCHMARK(BM_AttitudeUpdate<filter::LayoutVAtt18>);
 BENCHMARK(BM_AttitudeUpdate<filter::LayoutVAtt>);
+BENCHMARK(BM_AttitudeUpdate<filter::LayoutVAtt30>);
 
 // The whole offline pipeline per SIMU: input checks, (denoiser), mechanization, propagation at
 // 200 Hz, velocity updates at 1 Hz, attitude updates at 20 Hz, estimates at 10 Hz; the samples of
@@ -134,6 +141,31 @@ void BM_AlignerOffline(benchmark::State& state) {
   state.SetLabel(filter::variant_name(variant));
 }
 BENCHMARK(BM_AlignerOffline)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+// Same, V&ATT with the wing model (30 states) and the 5 Hz velocity match of the accuracy target;
+// the argument is the covariance propagation step in ms (0: every SIMU sample).
+void BM_AlignerOfflineWing(benchmark::State& state) {
+  static const sim::SimResult r = [] {
+    sim::SimOptions o;
+    o.simu_truth = false;
+    o.imu_ideal = false;
+    return sim::simulate(sim::default_scenario(), 1, o);
+  }();
+  pipeline::AlignerConfig cfg =
+      study::aligner_config_for(r.scenario, 0, filter::Variant::kVAtt, pipeline::StateModel::kVAtt30);
+  cfg.vel_update_hz = 5.0;
+  cfg.propagation_step_s = 1e-3 * static_cast<double>(state.range(0));
+  const auto& imu = r.simu[0].imu;
+  for (auto _ : state) {
+    pipeline::Aligner a(cfg);
+    pipeline::run_offline(a, r.mins, imu);
+    benchmark::DoNotOptimize(a.estimate().zeta_rad.data());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * imu.size()));
+  state.counters["x_realtime"] = benchmark::Counter(
+      static_cast<double>(imu.size()) / 200.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_AlignerOfflineWing)->Arg(0)->Arg(20)->Unit(benchmark::kMillisecond);
 
 // The paper's study: 30 runs x 3 variants, simulation included, on all cores (wall time).
 void BM_MonteCarlo30x3(benchmark::State& state) {

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include "tadds/core/error.hpp"
 #include "tadds/core/rotations.hpp"
 #include "tadds/core/units.hpp"
 #include "tadds/study/tuning.hpp"
@@ -13,9 +14,17 @@ pipeline::AlignerConfig aligner_config(const AlignOptions& o, const sim::Scenari
   study::TuningOptions topt;
   topt.flex = o.flex == "rw" ? study::FlexModel::kRandomWalk : study::FlexModel::kGaussMarkov;
   topt.att_update_hz = o.att_rate_hz > 0.0 ? o.att_rate_hz : 20.0;
+  const filter::Variant variant = filter::parse_variant(o.variant.c_str());
+  pipeline::StateModel model = pipeline::StateModel::kAuto;
+  if (o.flex == "gm2" || o.flex == "wing") {
+    if (variant != filter::Variant::kVAtt) {
+      throw Error("--flex " + o.flex + ": the second-order flexure models are V&ATT models (--variant vatt), not " +
+                  o.variant);
+    }
+    model = o.flex == "gm2" ? pipeline::StateModel::kVAtt24 : pipeline::StateModel::kVAtt30;
+  }
   pipeline::AlignerConfig cfg =
-      study::aligner_config_for(sc, station, filter::parse_variant(o.variant.c_str()), pipeline::StateModel::kAuto,
-                                pipeline::DenoiseMode::kAuto, topt);
+      study::aligner_config_for(sc, station, variant, model, pipeline::DenoiseMode::kAuto, topt);
   cfg.output_rate_hz = o.output_rate_hz;
   cfg.vel_update_hz = o.vel_rate_hz;
   cfg.att_update_hz = o.att_rate_hz;

@@ -17,7 +17,7 @@ struct AlignOptions {
   bool offline = false;
   std::string mins_path, simu_path, out_path, scenario_path;
   std::string variant = "vatt";
-  std::string flex = "gm";
+  std::string flex = "gm";                 ///< V&ATT flexure model: gm, rw (21 states), gm2 (24), wing (30)
   std::optional<std::uint32_t> sensor_id;  ///< offline: the station (default: the first)
   double output_rate_hz = 10.0;
   double vel_rate_hz = 1.0;

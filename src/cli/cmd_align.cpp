@@ -128,8 +128,10 @@ void register_align(CLI::App& app, Context& ctx) {
   add_profile_option(*sub, "--qos-imu-reader", o->dds.profiles.imu_reader, "live: ImuSample reader");
   add_profile_option(*sub, "--qos-nav-reader", o->dds.profiles.nav_reader, "live: NavSolution reader");
   add_profile_option(*sub, "--qos-alignment-writer", o->dds.profiles.alignment_writer, "live: AlignmentState writer");
-  sub->add_option("--flex", o->flex, "21-state flexure model: gm (Gauss-Markov) or rw (the paper's random walk)")
-      ->check(CLI::IsMember({"gm", "rw"}))
+  sub->add_option("--flex", o->flex,
+                  "V&ATT flexure model: gm (21 states, Gauss-Markov), rw (21, the paper's random walk), gm2 (24, "
+                  "second-order angular flexure) or wing (30, gm2 plus the lever arm's linear flexure)")
+      ->check(CLI::IsMember({"gm", "rw", "gm2", "wing"}))
       ->capture_default_str();
   sub->add_option("--output-rate", o->output_rate_hz, "Estimates per second of SIMU time")->capture_default_str();
   sub->add_option("--vel-rate", o->vel_rate_hz, "Velocity-matching rate [Hz]")->capture_default_str();

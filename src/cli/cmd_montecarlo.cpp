@@ -38,6 +38,9 @@ struct McOptions {
   std::uint64_t seed = 1;
   unsigned threads = 0;
   double eval_rate_hz = 10.0;
+  double vel_rate_hz = 1.0;         // velocity-match rate
+  double att_rate_hz = 20.0;        // attitude-match rate
+  double propagation_step_s = 0.0;  // covariance propagation step (0: every SIMU sample)
   bool plots = true;
   std::string python = "/usr/bin/python3";
 };
@@ -165,12 +168,15 @@ void write_runs(const MonteCarloResult& r, std::size_t v, const std::string& pat
   w.close();
 }
 
-std::string summary_markdown(const MonteCarloResult& r, double wall_s) {
+std::string summary_markdown(const MonteCarloResult& r, double wall_s, const McOptions& o) {
   std::string s;
   s += fmt::format("# Monte Carlo study: {} runs, scenario {}\n\n", r.config.runs, r.config.scenario.source);
-  s += fmt::format("Seeds {}..{}, {} s of flight, estimates evaluated at {} Hz. Wall time {:.2f} s.\n\n",
-                   r.config.first_seed, r.config.first_seed + r.config.runs - 1, r.duration_s, r.config.eval_rate_hz,
-                   wall_s);
+  s += fmt::format(
+      "Seeds {}..{}, {} s of flight, velocity match at {} Hz, attitude match at {} Hz, covariance propagation "
+      "every {}, estimates evaluated at {} Hz. Wall time {:.2f} s.\n\n",
+      r.config.first_seed, r.config.first_seed + r.config.runs - 1, r.duration_s, o.vel_rate_hz, o.att_rate_hz,
+      o.propagation_step_s > 0.0 ? fmt::format("{} s", o.propagation_step_s) : std::string("SIMU sample"),
+      r.config.eval_rate_hz, wall_s);
   s += "Attitude-misalignment estimation error (paper Table 5): SIMU attitude error phi (n frame: north, east, down), "
        "mean and RMS over the runs [arcmin], and the filter's RMS 1-sigma.\n\n";
   s += "| variant | t [s] | mean N | mean E | mean D | RMS N | RMS E | RMS D | sigma N | sigma E | sigma D |\n";
@@ -315,8 +321,20 @@ int run_montecarlo(const McOptions& o) {
   c.threads = o.threads;
   c.eval_rate_hz = o.eval_rate_hz;
   const std::vector<std::string> names = split(o.variants);
-  if (names.empty()) throw Error("--variants: give at least one of v, vatt, vatt-rw, vatt-wavelet");
-  for (const auto& n : names) c.variants.push_back(study::variant_spec(n));
+  if (names.empty()) {
+    throw Error("--variants: give at least one of v, vatt, vatt-wavelet, vatt-rw, vatt18, vatt24, vatt30");
+  }
+  if (!(o.vel_rate_hz > 0.0) || !(o.att_rate_hz > 0.0)) throw Error("--vel-rate and --att-rate must be > 0");
+  if (!(o.propagation_step_s >= 0.0)) throw Error("--propagation-step must be >= 0");
+  for (const auto& n : names) {
+    c.variants.push_back(study::variant_spec(n));
+    c.variants.back().tuning.att_update_hz = o.att_rate_hz;
+  }
+  const double vel_rate_hz = o.vel_rate_hz, step_s = o.propagation_step_s;
+  c.customize = [vel_rate_hz, step_s](pipeline::AlignerConfig& a) {
+    a.vel_update_hz = vel_rate_hz;
+    a.propagation_step_s = step_s;
+  };
   std::filesystem::create_directories(o.out_dir);
 
   const bool tty = isatty(fileno(stderr)) != 0;
@@ -344,7 +362,7 @@ int run_montecarlo(const McOptions& o) {
     write_series(r, v, (dir / fmt::format("series_{}.csv", names[v])).string());
     write_runs(r, v, (dir / fmt::format("runs_{}.csv", names[v])).string());
   }
-  const std::string md = summary_markdown(r, wall);
+  const std::string md = summary_markdown(r, wall, o);
   {
     std::ofstream f(dir / "summary.md");
     f << md;
@@ -382,8 +400,13 @@ void register_montecarlo(CLI::App& app, Context& ctx) {
   sub->add_option("--scenario", o->scenario_path, "Scenario file (default: the built-in default scenario)");
   sub->add_option("--runs", o->runs, "Number of runs (seeds seed .. seed+runs-1)")->capture_default_str();
   sub->add_option("--variants", o->variants,
-                  "Comma-separated: v, vatt, vatt-wavelet; also vatt-rw (the paper's random-walk flexure) "
-                  "and vatt18 (the 18-state model on raw data)")
+                  "Comma-separated: v, vatt, vatt-wavelet; also vatt-rw (the paper's random-walk flexure), "
+                  "vatt18 (the 18-state model on raw data), vatt24 (V&ATT with the second-order angular flexure) "
+                  "and vatt30 (vatt24 plus the lever arm's linear flexure as states)")
+      ->capture_default_str();
+  sub->add_option("--vel-rate", o->vel_rate_hz, "Velocity-matching rate [Hz]")->capture_default_str();
+  sub->add_option("--att-rate", o->att_rate_hz, "Attitude-matching rate [Hz]")->capture_default_str();
+  sub->add_option("--propagation-step", o->propagation_step_s, "Covariance propagation step [s] (0: every sample)")
       ->capture_default_str();
   sub->add_option("--seed", o->seed, "Seed of the first run")->capture_default_str();
   sub->add_option("--threads", o->threads, "Worker threads (0: all cores)")->capture_default_str();

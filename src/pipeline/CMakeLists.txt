@@ -5,4 +5,6 @@ target_sources(tadds_core PRIVATE
   engine_v15.cpp
   engine_vatt18.cpp
   engine_vatt21.cpp
+  engine_vatt24.cpp
+  engine_vatt30.cpp
   nav_buffer.cpp)

@@ -30,6 +30,10 @@ std::unique_ptr<EngineBase> make_engine(StateModel m, const AlignerConfig& cfg) 
       return make_engine_vatt21(cfg);
     case StateModel::kVAtt18:
       return make_engine_vatt18(cfg);
+    case StateModel::kVAtt24:
+      return make_engine_vatt24(cfg);
+    case StateModel::kVAtt30:
+      return make_engine_vatt30(cfg);
     case StateModel::kAuto:
       break;
   }
@@ -80,10 +84,27 @@ void AlignerConfig::validate() const {
     throw Error("aligner config: q_ab_nominal must be a unit quaternion");
   }
   if (!lever_arm_a_m.allFinite()) throw Error("aligner config: lever_arm_a_m must be finite");
-  if (resolve_state_model(variant, model) == StateModel::kVAtt21 && !(filter.init_flex_sigma_b_rad.minCoeff() > 0.0)) {
+  const StateModel m = resolve_state_model(variant, model);
+  const bool flex_state = m == StateModel::kVAtt21 || m == StateModel::kVAtt24 || m == StateModel::kVAtt30;
+  if (flex_state && !(filter.init_flex_sigma_b_rad.minCoeff() > 0.0)) {
     throw Error(
-        "aligner config: filter.init_flex_sigma_b_rad must be > 0 on every axis for the 21-state model "
-        "(its P0 is singular otherwise; without flexure use the 18-state model)");
+        "aligner config: filter.init_flex_sigma_b_rad must be > 0 on every axis for the 21-, 24- and 30-state "
+        "models (their P0 is singular otherwise; without flexure use the 18-state model)");
+  }
+  if (m == StateModel::kVAtt30 && (!(filter.init_lever_flex_sigma_a_m.minCoeff() > 0.0) ||
+                                   !(filter.init_lever_flex_rate_sigma_a_mps.minCoeff() > 0.0) ||
+                                   !(filter.process.lever_flex_beta_per_s.minCoeff() > 0.0))) {
+    throw Error(
+        "aligner config: the 30-state model needs filter.init_lever_flex_sigma_a_m, "
+        "filter.init_lever_flex_rate_sigma_a_mps and filter.process.lever_flex_beta_per_s > 0 on every axis");
+  }
+  if (m == StateModel::kVAtt24 || m == StateModel::kVAtt30) {
+    if (!(filter.init_flex_rate_sigma_b_radps.minCoeff() > 0.0) ||
+        !(filter.process.flex2_beta_per_s.minCoeff() > 0.0)) {
+      throw Error(
+          "aligner config: the 24- and 30-state models need filter.init_flex_rate_sigma_b_radps > 0 and "
+          "filter.process.flex2_beta_per_s > 0 on every axis (second-order flexure)");
+    }
   }
 }
 

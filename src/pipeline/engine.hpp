@@ -294,7 +294,7 @@ class Engine final : public EngineBase {
     if (t_acc_ <= 0.0) return;
     const Top f = f_acc_ / t_acc_;
     const Cov qc = qc_acc_ / t_acc_;
-    ekf_.propagate(Model::discretise(f, qc, t_acc_, cfg_.filter.process.flex_tau_s));
+    ekf_.propagate(Model::discretise(f, qc, t_acc_, cfg_.filter.process));
     clear_accumulator();
   }
   void clear_accumulator() {
@@ -343,5 +343,7 @@ class Engine final : public EngineBase {
 std::unique_ptr<EngineBase> make_engine_v15(const AlignerConfig& cfg);
 std::unique_ptr<EngineBase> make_engine_vatt21(const AlignerConfig& cfg);
 std::unique_ptr<EngineBase> make_engine_vatt18(const AlignerConfig& cfg);
+std::unique_ptr<EngineBase> make_engine_vatt24(const AlignerConfig& cfg);
+std::unique_ptr<EngineBase> make_engine_vatt30(const AlignerConfig& cfg);
 
 }  // namespace tadds::pipeline::detail

@@ -83,6 +83,16 @@ VariantSpec variant_spec(const std::string& name) {
     v.tuning.flex = FlexModel::kRandomWalk;
     return v;
   }
+  if (name == "vatt24") {  // V&ATT with the second-order flexure model
+    v.variant = filter::Variant::kVAtt;
+    v.model = pipeline::StateModel::kVAtt24;
+    return v;
+  }
+  if (name == "vatt30") {  // V&ATT with the wing model: both flexures as states
+    v.variant = filter::Variant::kVAtt;
+    v.model = pipeline::StateModel::kVAtt30;
+    return v;
+  }
   if (name == "vatt18") {  // the wavelet variant's 18-state model on raw (not denoised) data
     v.variant = filter::Variant::kVAttWavelet;
     v.denoise = pipeline::DenoiseMode::kOff;

@@ -17,14 +17,23 @@ double sq(double x) {
   return x * x;
 }
 
-/// Variance of ẋ of the linear flexure (3rd order) plus the linear vibration modes, per axis.
-Vec3 lever_rate_variance(const sim::SimuSpec& s) {
+/// Variance of ṙ of the linear flexure (3rd order) per axis.
+Vec3 linear_flexure_rate_variance(const sim::SimuSpec& s) {
   Vec3 v = Vec3::Zero();
   for (int ax = 0; ax < 3; ++ax) {
     if (s.flexure.linear_sigma_m[ax] > 0.0) {
       const auto gm = sim::GaussMarkov::critically_damped(3, s.flexure.linear_sigma_m[ax], s.flexure.linear_tau_s[ax]);
-      v[ax] += gm.p_inf()(1, 1);
+      v[ax] = gm.p_inf()(1, 1);
     }
+  }
+  return v;
+}
+
+/// Variance of ṙ of the linear flexure (unless the model carries it as states) plus the linear
+/// vibration modes, per axis.
+Vec3 lever_rate_variance(const sim::SimuSpec& s, bool flexure_in_states) {
+  Vec3 v = flexure_in_states ? Vec3::Zero() : linear_flexure_rate_variance(s);
+  for (int ax = 0; ax < 3; ++ax) {
     for (const auto& m : s.vibration.linear) {
       if (m.sigma[ax] > 0.0)
         v[ax] += sim::GaussMarkov::resonant3_accel(m.frequency_hz, m.damping, m.sigma[ax]).p_inf()(1, 1);
@@ -71,6 +80,34 @@ filter::FilterConfig filter_config_for(const sim::Scenario& scenario, std::size_
     }
   }
 
+  // 24 states: the flexure's own model, a critically damped second-order Gauss-Markov process of
+  // the flexure's σ and β (q = 4β³σ², stationary ζ̇ 1σ = βσ). An axis without flexure keeps a
+  // token 0.01′ (P0 stays positive definite) with β of a 1 s correlation time.
+  const bool flex2 = model == pipeline::StateModel::kVAtt24 || model == pipeline::StateModel::kVAtt30;
+  for (int ax = 0; ax < 3 && flex2; ++ax) {
+    const double sig = std::max(s.flexure.angular_sigma_rad[ax], units::arcmin(0.01));
+    const double tau = s.flexure.angular_tau_s[ax] > 0.0 ? s.flexure.angular_tau_s[ax] : 1.0;
+    const double beta = sim::GaussMarkov::critically_damped_beta_tau(2) / tau;
+    c.process.flex2_beta_per_s[ax] = beta;
+    c.process.flex2_noise_radps2_rthz[ax] = std::sqrt(4.0 * beta * beta * beta * sq(sig));
+    c.init_flex_rate_sigma_b_radps[ax] = beta * sig;
+  }
+
+  // 30 states: the linear flexure r_f as a critically damped second-order process with the
+  // simulator's (3rd-order) σ_r and σ_ṙ: β_r = σ_ṙ/σ_r, q_r = 4β_r³σ_r². What matters to the
+  // velocity match is kept: ṙ_f is bounded in its integral (r_f), unlike the white noise of R_v
+  // that the other models assume. An axis without linear flexure keeps a token 0.1 mm, τ 1 s.
+  const Vec3 rf_rate_var = linear_flexure_rate_variance(s);
+  for (int ax = 0; ax < 3 && model == pipeline::StateModel::kVAtt30; ++ax) {
+    const bool has = s.flexure.linear_sigma_m[ax] > 0.0 && rf_rate_var[ax] > 0.0;
+    const double sig = has ? s.flexure.linear_sigma_m[ax] : 1e-4;
+    const double beta = has ? std::sqrt(rf_rate_var[ax]) / sig : sim::GaussMarkov::critically_damped_beta_tau(2) / 1.0;
+    c.process.lever_flex_beta_per_s[ax] = beta;
+    c.process.lever_flex_noise_mps2_rthz[ax] = std::sqrt(4.0 * beta * beta * beta * sq(sig));
+    c.init_lever_flex_sigma_a_m[ax] = sig;
+    c.init_lever_flex_rate_sigma_a_mps[ax] = beta * sig;
+  }
+
   // ---- initial covariance ----
   const auto bias_sigma = [](const std::optional<Vec3>& fixed, double sigma, double floor) {
     const Vec3 f = fixed.value_or(Vec3::Zero());
@@ -89,13 +126,13 @@ filter::FilterConfig filter_config_for(const sim::Scenario& scenario, std::size_
   // ζ_flex(0): the flexure's σ (part of φ(0) in every model); a 21-state model without flexure
   // keeps a token 0.01′ so that P0 stays positive definite.
   c.init_flex_sigma_b_rad = s.flexure.angular_sigma_rad;
-  if (model == pipeline::StateModel::kVAtt21)
+  if (model == pipeline::StateModel::kVAtt21 || flex2)
     c.init_flex_sigma_b_rad = c.init_flex_sigma_b_rad.cwiseMax(units::arcmin(0.01));
   c.init_att_extra_sigma_n_rad = Vec3::Constant(
       std::sqrt(me.attitude_bias_rad.squaredNorm() / 3.0 + sq(me.attitude_noise_rad) + sq(units::arcmin(0.1))));
 
   // ---- measurement noise ----
-  const Vec3 rv = lever_rate_variance(s);
+  const Vec3 rv = lever_rate_variance(s, model == pipeline::StateModel::kVAtt30);
   for (int ax = 0; ax < 3; ++ax) {
     c.vel_meas_sigma_a_mps[ax] = std::sqrt(rv[ax] + sq(me.velocity_noise_mps) + sq(0.001));
   }

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "cli_test_util.hpp"
+#include "tadds/core/units.hpp"
 #include "tadds/io/csv.hpp"
 #include "tadds/io/imu_csv.hpp"
 #include "tadds/io/nav_csv.hpp"
@@ -103,6 +104,28 @@ TEST(CliAlign, OfflineEqualsTheInProcessAlignerToTheLastBit) {
       EXPECT_LT((e.zeta_rad - zeta_true).norm(), 4.0 * e.zeta_sigma_rad.norm()) << v;
     }
   }
+}
+
+TEST(CliAlign, WingFlexureModelsRunOfflineAndAreVAttOnly) {
+  const Files& f = files();
+  for (const std::string flex : {"gm2", "wing"}) {
+    const fs::path out = f.dir / ("state_" + flex + ".csv");
+    const Cmd c =
+        run("align --offline --mins " + f.nav.string() + " --simu " + f.imu.string() + " --out " + out.string() +
+            " --variant vatt --flex " + flex + " --vel-rate 5 --scenario " + f.scenario_file.string());
+    ASSERT_EQ(c.rc, 0) << c.out;
+    const auto row = last_row(out);
+    const core::Vec3 zeta_true = f.sim.simu[0].truth.back().zeta_stat_rad + f.sim.simu[0].truth.back().zeta_flex_rad;
+    const core::Vec3 zeta(row.at("zeta_x_rad"), row.at("zeta_y_rad"), row.at("zeta_z_rad"));
+    const core::Vec3 sig(row.at("zeta_sigma_x_rad"), row.at("zeta_sigma_y_rad"), row.at("zeta_sigma_z_rad"));
+    EXPECT_LT((zeta - zeta_true).norm(), 4.0 * sig.norm()) << flex;
+    EXPECT_LT(sig.maxCoeff(), units::arcmin(1.0)) << flex;  // converged after one turn
+    EXPECT_GT(row.at("vel_updates"), 5.0 * 40) << flex;     // the 5 Hz velocity match ran
+  }
+  const Cmd bad = run("align --offline --mins " + f.nav.string() + " --simu " + f.imu.string() + " --out " +
+                      (f.dir / "x.csv").string() + " --variant v --flex wing --scenario " + f.scenario_file.string());
+  EXPECT_EQ(bad.rc, 1);
+  EXPECT_NE(bad.out.find("--flex wing"), std::string::npos) << bad.out;
 }
 
 TEST(CliAlign, BadRowsAreSkippedWithAMessageAndChangeNothing) {

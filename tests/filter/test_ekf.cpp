@@ -46,11 +46,48 @@ TEST(Ekf, StructuredPropagationEqualsDense) {
   for (int i = 0; i < d.phi_top.size(); ++i) d.phi_top.data()[i] = 0.1 * n(rng);
   d.phi_top.leftCols<kDyn>().diagonal().array() += 1.0;
   d.phi_top.middleCols<9>(12).setZero();  // F has no ζ / δr columns in rows 0..5
-  d.flex_decay = Eigen::Vector3d(0.99, 0.95, 0.9);
+  d.flex_phi = Eigen::Vector3d(0.99, 0.95, 0.9).asDiagonal();
   d.qd = random_spd(rng) * 1e-3;
   f.propagate(d);
   const Cov phi = d.phi();
   const Cov ref = phi * p * phi.transpose() + d.qd;
+  EXPECT_LT((f.P() - ref).norm(), 1e-14 * ref.norm());
+  EXPECT_LT((f.x() - phi * x).norm(), 1e-14 * x.norm());
+}
+
+TEST(Ekf, StructuredPropagationEqualsDenseWithBothSecondOrderFlexures) {
+  using L30 = LayoutVAtt30;
+  std::mt19937_64 rng(43);
+  std::normal_distribution<double> n(0.0, 1.0);
+  Ekf<L30> f;
+  StateVec<L30> x;
+  for (int i = 0; i < L30::kN; ++i) x(i) = n(rng);
+  Eigen::Matrix<double, L30::kN, L30::kN> a;
+  for (int i = 0; i < a.size(); ++i) a.data()[i] = n(rng);
+  StateCov<L30> p = a * a.transpose() / L30::kN;
+  p.diagonal().array() += 0.1;
+  f.reset(x, p);
+  DiscreteModel<L30> d;
+  for (int i = 0; i < d.phi_top.size(); ++i) d.phi_top.data()[i] = 0.1 * n(rng);
+  d.phi_top.leftCols<kDyn>().diagonal().array() += 1.0;
+  d.phi_top.rightCols<L30::kN - 12>().setZero();  // F has no ζ / δr / r_f columns in rows 0..5
+  const Flex2Step s1 = Flex2Step::of(6.7, 1.0, 0.005), s2 = Flex2Step::of(2.5, 1.0, 0.005);
+  for (int i = 0; i < 3; ++i) {
+    d.flex_phi(i, i) = s1.phi(0, 0);
+    d.flex_phi(i, 3 + i) = s1.phi(0, 1);
+    d.flex_phi(3 + i, i) = s1.phi(1, 0);
+    d.flex_phi(3 + i, 3 + i) = s1.phi(1, 1);
+    d.lever_flex_phi(i, i) = s2.phi(0, 0);
+    d.lever_flex_phi(i, 3 + i) = s2.phi(0, 1);
+    d.lever_flex_phi(3 + i, i) = s2.phi(1, 0);
+    d.lever_flex_phi(3 + i, 3 + i) = s2.phi(1, 1);
+  }
+  Eigen::Matrix<double, L30::kN, L30::kN> b;
+  for (int i = 0; i < b.size(); ++i) b.data()[i] = n(rng);
+  d.qd = 1e-3 * b * b.transpose();
+  f.propagate(d);
+  const StateCov<L30> phi = d.phi();
+  const StateCov<L30> ref = phi * p * phi.transpose() + d.qd;
   EXPECT_LT((f.P() - ref).norm(), 1e-14 * ref.norm());
   EXPECT_LT((f.x() - phi * x).norm(), 1e-14 * x.norm());
 }

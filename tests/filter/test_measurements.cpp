@@ -24,6 +24,7 @@ struct Scene {
   Mat3 C_bn, C_ab, C_an;
   Vec3 w_ia, w_ie_n, v_m, r_nom, r_true;
   Vec3 dv, phi, zeta_s, zeta_f;
+  Vec3 r_flex = Vec3::Zero(), r_flex_rate = Vec3::Zero();  // linear flexure (30 states only)
 };
 
 Scene random_scene(std::mt19937_64& rng, double err_deg) {
@@ -49,6 +50,10 @@ StateVec<L> true_state(const Scene& s) {
   x.template segment<3>(L::kDv) = s.dv;
   x.template segment<3>(L::kPhi) = s.phi;
   x.template segment<3>(L::kLeverArm) = s.r_true - s.r_nom;
+  if constexpr (kHasLeverFlex<L>) {
+    x.template segment<3>(L::kLeverFlex) = s.r_flex;
+    x.template segment<3>(L::kLeverFlexRate) = s.r_flex_rate;
+  }
   if constexpr (kHasZeta<L>) {
     if constexpr (kHasFlex<L>) {
       x.template segment<3>(L::kZetaStat) = s.zeta_s;
@@ -63,7 +68,8 @@ StateVec<L> true_state(const Scene& s) {
 VelocityMatch velocity_match(const Scene& s) {
   VelocityMatch m;
   const Vec3 w_ea = s.w_ia - s.C_an.transpose() * s.w_ie_n;
-  const Vec3 v_s_true = s.v_m + s.C_an * w_ea.cross(s.r_true);  // eq. 5 (rigid: ṙ = 0)
+  // eq. 5 with the flexing lever arm r = r_true + r_f
+  const Vec3 v_s_true = s.v_m + s.C_an * (w_ea.cross(s.r_true + s.r_flex) + s.r_flex_rate);
   m.vel_simu_n_mps = v_s_true + s.dv;
   m.vel_mins_n_mps = s.v_m;
   m.C_an = s.C_an;
@@ -98,7 +104,11 @@ template <class L>
 void check_velocity() {
   std::mt19937_64 rng(31);
   for (int i = 0; i < 50; ++i) {
-    const Scene s = random_scene(rng, 2.0);
+    Scene s = random_scene(rng, 2.0);
+    if constexpr (kHasLeverFlex<L>) {  // only a layout with r_f, ṙ_f states can explain them
+      s.r_flex = rnd(rng, 0.01);
+      s.r_flex_rate = rnd(rng, 0.03);
+    }
     const VelocityMatch m = velocity_match(s);
     const StateVec<L> x = true_state<L>(s);
     EXPECT_LT((m.z() - m.h<L>(x)).norm(), 1e-10);
@@ -108,6 +118,10 @@ void check_velocity() {
     MeasJac<L, 3> paper = MeasJac<L, 3>::Zero();
     paper.template block<3, 3>(0, L::kDv).setIdentity();
     paper.template block<3, 3>(0, L::kLeverArm) = s.C_an * skew(s.w_ia - s.C_an.transpose() * s.w_ie_n);
+    if constexpr (kHasLeverFlex<L>) {  // and the flexure: C_an[ω_ea×] on r_f, C_an on ṙ_f
+      paper.template block<3, 3>(0, L::kLeverFlex) = paper.template block<3, 3>(0, L::kLeverArm);
+      paper.template block<3, 3>(0, L::kLeverFlexRate) = s.C_an;
+    }
     EXPECT_LT((m.H<L>() - paper).norm(), 1e-15);
   }
 }
@@ -150,11 +164,15 @@ TEST(VelocityMatch, ZEqualsHOfTrueErrorAndHIsItsJacobian) {
   check_velocity<LayoutV>();
   check_velocity<LayoutVAtt>();
   check_velocity<LayoutVAtt18>();
+  check_velocity<LayoutVAtt24>();
+  check_velocity<LayoutVAtt30>();
 }
 
 TEST(AttitudeMatch, ZEqualsHOfTrueErrorAndHIsItsJacobian) {
   check_attitude<LayoutVAtt>();
   check_attitude<LayoutVAtt18>();
+  check_attitude<LayoutVAtt24>();
+  check_attitude<LayoutVAtt30>();
 }
 
 TEST(AttitudeMatch, SignMatchesIMinusZCross) {

@@ -4,6 +4,7 @@
 
 #include <random>
 #include <unsupported/Eigen/MatrixFunctions>
+#include <vector>
 
 #include "tadds/core/earth.hpp"
 #include "tadds/core/units.hpp"
@@ -33,6 +34,23 @@ Vec3 omega_in(const Truth& t, const Vec3& v) {
 ///   true:     V̇ = C f − (2ω_ie + ω_en(V)) × V + g,      Ċ = C[ω×] − [ω_in(V)×] C
 ///   computed: Ṽ = V + δV, C̃ = exp(−[φ×]) C, f̃ = f + ε_a, ω̃ = ω + ε_g, same equations.
 ///   φ from E = C̃ Cᵀ = exp(−[φ×]):  φ̇ = −J_r(φ)⁻¹ vee(Ė Eᵀ).
+/// The flexure parameters of the 24- and 30-state layouts used below (β per axis).
+ProcessNoise flexure_params() {
+  ProcessNoise q;
+  q.flex2_beta_per_s = Vec3(6.7, 3.0, 1.2);
+  q.lever_flex_beta_per_s = Vec3(2.5, 4.0, 0.8);
+  return q;
+}
+
+/// ẋ = v, v̇ = −β² x − 2β v per axis (the critically damped second-order flexure).
+template <class L>
+void second_order_rate(StateVec<L>& r, const StateVec<L>& x, int xo, int vo, const Vec3& beta) {
+  for (int i = 0; i < 3; ++i) {
+    r(xo + i) = x(vo + i);
+    r(vo + i) = -beta[i] * beta[i] * x(xo + i) - 2.0 * beta[i] * x(vo + i);
+  }
+}
+
 template <class L>
 StateVec<L> error_rate(const Truth& t, const StateVec<L>& x) {
   const Vec3 dv = x.template segment<3>(L::kDv), phi = x.template segment<3>(L::kPhi);
@@ -51,6 +69,9 @@ StateVec<L> error_rate(const Truth& t, const StateVec<L>& x) {
   StateVec<L> r = StateVec<L>::Zero();
   r.template segment<3>(L::kDv) = vtdot - vdot;
   r.template segment<3>(L::kPhi) = -tadds::filter::so3::right_jacobian_inv(phi) * vee(Edot * E.transpose());
+  const ProcessNoise q = flexure_params();
+  if constexpr (kHasFlexRate<L>) second_order_rate<L>(r, x, L::kZetaFlex, L::kZetaFlexRate, q.flex2_beta_per_s);
+  if constexpr (kHasLeverFlex<L>) second_order_rate<L>(r, x, L::kLeverFlex, L::kLeverFlexRate, q.lever_flex_beta_per_s);
   return r;
 }
 
@@ -98,7 +119,7 @@ void expect_F_matches_nonlinear_dynamics() {
   std::mt19937_64 rng(21);
   for (int i = 0; i < 30; ++i) {
     const Truth t = random_truth(rng);
-    const StateCov<L> fa = ProcessModel<L>::jacobian(inputs_of(t));
+    const StateCov<L> fa = ProcessModel<L>::jacobian(inputs_of(t), true, flexure_params());
     const StateCov<L> fn = numerical_F<L>(t, StateVec<L>::Zero());
     // 1e-6 relative + 1e-10 absolute (round-off of the central difference is ~4e-11): tight
     // enough to check the ~1e-7-sized transport-rate terms to 0.1 %.
@@ -115,7 +136,7 @@ void expect_F_matches_nonlinear_dynamics() {
     };
     EXPECT_TRUE(close(fa, true));
     // The paper's F (no transport-rate terms) is measurably different from the nonlinear model.
-    EXPECT_FALSE(close(ProcessModel<L>::jacobian(inputs_of(t), false), false));
+    EXPECT_FALSE(close(ProcessModel<L>::jacobian(inputs_of(t), false, flexure_params()), false));
   }
 }
 
@@ -129,6 +150,12 @@ TEST(ProcessModel, FMatchesNonlinearErrorDynamicsVAtt) {
 }
 TEST(ProcessModel, FMatchesNonlinearErrorDynamicsVAtt18) {
   expect_F_matches_nonlinear_dynamics<LayoutVAtt18>();
+}
+TEST(ProcessModel, FMatchesNonlinearErrorDynamicsVAtt24) {
+  expect_F_matches_nonlinear_dynamics<LayoutVAtt24>();
+}
+TEST(ProcessModel, FMatchesNonlinearErrorDynamicsVAtt30) {
+  expect_F_matches_nonlinear_dynamics<LayoutVAtt30>();
 }
 
 TEST(ProcessModel, WithoutTransportTermsFIsThePapersAndMissesTheDvCoupling) {
@@ -164,6 +191,70 @@ TEST(ProcessModel, FAtAnErroneousPointIsFirstOrderAccurate) {
   }
 }
 
+template <class L>
+void expect_discretisation_matches_expm_and_van_loan(ProcessNoise q, const std::vector<Vec3>& taus) {
+  std::mt19937_64 rng(24);
+  for (const Vec3& tau : taus)
+    for (double dt : {0.005, 0.01, 0.1}) {
+      q.flex_tau_s = tau;
+      const Truth t = random_truth(rng);
+      const auto top = ProcessModel<L>::jacobian_top(inputs_of(t));
+      const auto F = ProcessModel<L>::jacobian(inputs_of(t), true, q);
+      const auto qc = ProcessModel<L>::noise_cov(t.C_bn, q);
+      const auto d = ProcessModel<L>::discretise(top, qc, dt, q);
+      const StateCov<L> phi_exact = (F * dt).exp();
+      // Φ's truncation error is in the top rows only (the flexure blocks are exact)
+      const double fdt = (top * dt).norm();
+      EXPECT_LT((d.phi() - phi_exact).norm(), fdt * fdt * fdt + 1e-13) << dt;
+      // Van Loan: exp([[-F, Qc], [0, Fᵀ]] dt) = [[., Φ⁻¹ Q_d], [0, Φᵀ]]
+      constexpr int N = L::kN;
+      Eigen::Matrix<double, 2 * N, 2 * N> a = Eigen::Matrix<double, 2 * N, 2 * N>::Zero();
+      a.template topLeftCorner<N, N>() = -F;
+      a.template topRightCorner<N, N>() = qc;
+      a.template bottomRightCorner<N, N>() = F.transpose();
+      const Eigen::Matrix<double, 2 * N, 2 * N> b = (a * dt).exp();
+      const StateCov<L> phi_vl = b.template bottomRightCorner<N, N>().transpose();
+      const StateCov<L> qd_vl = phi_vl * b.template topRightCorner<N, N>();
+      EXPECT_LT((d.qd - qd_vl).norm(), 1e-3 * qd_vl.norm()) << dt;
+      EXPECT_LT((d.qd - d.qd.transpose()).norm(), 1e-14 * d.qd.norm());
+      // the flexure blocks of Q_d are exact, not series-truncated
+      if constexpr (kHasFlexRate<L>) {
+        const auto blk = [&](const StateCov<L>& m) { return m.template block<6, 6>(L::kZetaFlex, L::kZetaFlex); };
+        EXPECT_LT((blk(d.qd) - blk(qd_vl)).norm(), 1e-9 * blk(qd_vl).norm()) << dt;
+      }
+      if constexpr (kHasLeverFlex<L>) {
+        const auto blk = [&](const StateCov<L>& m) { return m.template block<6, 6>(L::kLeverFlex, L::kLeverFlex); };
+        EXPECT_LT((blk(d.qd) - blk(qd_vl)).norm(), 1e-9 * blk(qd_vl).norm()) << dt;
+      }
+    }
+}
+
+TEST(ProcessModel, SecondOrderFlexureDiscretisationMatchesExpmAndVanLoan) {
+  ProcessNoise q = flexure_params();
+  q.accel_mps2_rthz = Vec3::Constant(50 * tadds::units::kMicroGPerRtHz_mps2rtHz);
+  q.gyro_radps_rthz = Vec3::Constant(1.8 * tadds::units::kDegPerHourRtHz_radpsrtHz);
+  q.flex2_noise_radps2_rthz = Vec3(2e-3, 1e-3, 5e-4);
+  q.lever_flex_noise_mps2_rthz = Vec3(0.05, 0.02, 0.1);
+  expect_discretisation_matches_expm_and_van_loan<LayoutVAtt24>(q, {Vec3::Zero()});
+  expect_discretisation_matches_expm_and_van_loan<LayoutVAtt30>(q, {Vec3::Zero()});
+}
+
+TEST(ProcessModel, SecondOrderStepKeepsTheStationaryCovariance) {
+  // P∞ = diag(σ², β²σ²) with q = 4β³σ² is invariant under Φ P Φᵀ + Q_d, across the series /
+  // closed-form switch of Flex2Step (2β·dt = 1) and for tiny steps.
+  for (double beta : {0.5, 3.36, 20.0})
+    for (double dt : {1e-6, 0.005, 0.5 / beta, 0.5 / beta * (1 + 1e-9), 0.5 / beta * (1 - 1e-9), 2.0}) {
+      const double sigma = 1e-3, q = 4 * beta * beta * beta * sigma * sigma;
+      const Flex2Step st = Flex2Step::of(beta, q, dt);
+      Eigen::Matrix2d p;
+      p << sigma * sigma, 0, 0, beta * beta * sigma * sigma;
+      const Eigen::Matrix2d p1 = st.phi * p * st.phi.transpose() + st.qd;
+      EXPECT_LT(std::fabs(p1(0, 0) / p(0, 0) - 1), 1e-12) << beta << " " << dt;
+      EXPECT_LT(std::fabs(p1(1, 1) / p(1, 1) - 1), 1e-12) << beta << " " << dt;
+      EXPECT_LT(std::fabs(p1(0, 1)) / (sigma * sigma * beta), 1e-12) << beta << " " << dt;
+    }
+}
+
 TEST(ProcessModel, DiscretisationMatchesMatrixExponentialAndVanLoan) {
   std::mt19937_64 rng(24);
   using L = LayoutVAtt;
@@ -177,9 +268,10 @@ TEST(ProcessModel, DiscretisationMatchesMatrixExponentialAndVanLoan) {
     for (double dt : {0.005, 0.01, 0.1}) {
       const Truth t = random_truth(rng);
       const auto top = ProcessModel<L>::jacobian_top(inputs_of(t));
-      const auto F = ProcessModel<L>::jacobian(inputs_of(t), true, tau);
+      q.flex_tau_s = tau;
+      const auto F = ProcessModel<L>::jacobian(inputs_of(t), true, q);
       const auto qc = ProcessModel<L>::noise_cov(t.C_bn, q);
-      const auto d = ProcessModel<L>::discretise(top, qc, dt, tau);
+      const auto d = ProcessModel<L>::discretise(top, qc, dt, q);
       const StateCov<L> phi_exact = (F * dt).exp();
       const double fdt = (F * dt).norm();
       EXPECT_LT((d.phi() - phi_exact).norm(), fdt * fdt * fdt) << dt;

@@ -413,6 +413,15 @@ TEST(Aligner, BadConfigurationIsAnErrorNamingTheField) {
   expect_error([](AlignerConfig& c) { c.filter.vel_meas_sigma_a_mps.x() = 0; }, "vel_meas_sigma_a_mps");
   expect_error([](AlignerConfig& c) { c.filter.init_flex_sigma_b_rad.setZero(); }, "init_flex_sigma_b_rad");
   expect_error([](AlignerConfig& c) { c.q_ab_nominal.coeffs() *= 2; }, "q_ab_nominal");
+  // the wing models need their flexure parameters (the 21-state config has none of them)
+  expect_error([](AlignerConfig& c) { c.model = pipeline::StateModel::kVAtt24; }, "flex2_beta_per_s");
+  expect_error([](AlignerConfig& c) { c.model = pipeline::StateModel::kVAtt30; }, "init_lever_flex_sigma_a_m");
+  expect_error(
+      [](AlignerConfig& c) {
+        c.model = pipeline::StateModel::kVAtt24;
+        c.filter.process.flex2_beta_per_s.setConstant(-1.0);
+      },
+      "process.flex2_beta_per_s");
 }
 
 TEST(Aligner, ConvergedBitHasHysteresis) {

@@ -7,6 +7,7 @@
 
 #include "tadds/core/error.hpp"
 #include "tadds/core/units.hpp"
+#include "tadds/sim/scenario.hpp"
 #include "tadds/study/montecarlo.hpp"
 
 using namespace tadds;
@@ -179,6 +180,28 @@ TEST(MonteCarlo, WithFlexureFiguresReachedAndSigmaConsistent) {
   const AxisStats zs = stats_at(r, 2, Quantity::kZetaStat, index_at(r, 90.0));
   EXPECT_LT(max_axis(zs.rms), arcmin(0.6));
   EXPECT_GT(stats_at(r, 2, Quantity::kZeta, index_at(r, 90.0)).rms.minCoeff(), arcmin(1.5));
+}
+
+TEST(MonteCarlo, AccuracyTargetMetByTheWingModelWithFiveHertzVelocityMatching) {
+  // Issue #5's accuracy condition (examples/scenarios/accuracy_target.yaml), 30 runs, V&ATT with
+  // both flexures as states (30 states) and velocity matching at 5 Hz (docs/results.md).
+  // Measured: ζ RMS 0.27/0.24/0.38′ at 30 s and 0.17/0.20/0.19′ at 90 s; σ 0.24/0.26/0.42′ and
+  // 0.19/0.24/0.20′. The target is ≤ 0.5′ and ≤ 0.3′; the bounds below are the measured
+  // figures with a margin, and RMS/σ stays below 1.3 (the RMS of 30 runs has a ±13 % 1σ spread).
+  MonteCarloConfig c;
+  c.scenario = sim::load_scenario(std::string(TADDS_SOURCE_DIR) + "/examples/scenarios/accuracy_target.yaml");
+  c.runs = 30;
+  c.variants = {variant_spec("vatt30")};
+  c.customize = [](pipeline::AlignerConfig& a) { a.vel_update_hz = 5.0; };
+  const MonteCarloResult r = run_monte_carlo(c);
+  const AxisStats z30 = stats_at(r, 0, Quantity::kZeta, index_at(r, 30.0));
+  const AxisStats z90 = stats_at(r, 0, Quantity::kZeta, index_at(r, 90.0));
+  EXPECT_LT(max_axis(z30.rms), arcmin(0.45));
+  EXPECT_LT(max_axis(z90.rms), arcmin(0.25));
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_LT(z30.rms[i], 1.3 * z30.sigma[i]) << i;
+    EXPECT_LT(z90.rms[i], 1.3 * z90.sigma[i]) << i;
+  }
 }
 
 TEST(MonteCarlo, SameSeedsSameNumbersWhateverTheThreadCount) {

@@ -44,6 +44,35 @@ TEST(Tuning, FlexureModels) {
               1e-5 * r.process.flex_rw_rad_rts.y());
 }
 
+TEST(Tuning, WingModelCarriesBothFlexuresAsSecondOrderStates) {
+  const sim::Scenario sc = sim::default_scenario();
+  const sim::SimuSpec& s = sc.simu[0];
+  const double sig = units::arcmin(3.0), beta = 2.1462 / 0.5;
+  for (StateModel m : {StateModel::kVAtt24, StateModel::kVAtt30}) {
+    const filter::FilterConfig c = filter_config_for(sc, 0, m);
+    EXPECT_NEAR(c.process.flex2_beta_per_s.x(), beta, 1e-4);
+    // q = 4β³σ²: the stationary σ of the process is the flexure's
+    EXPECT_NEAR(std::pow(c.process.flex2_noise_radps2_rthz.y(), 2) / (4 * std::pow(c.process.flex2_beta_per_s.y(), 3)),
+                sig * sig, 1e-12 * sig * sig);
+    EXPECT_NEAR(c.init_flex_rate_sigma_b_radps.z(), c.process.flex2_beta_per_s.z() * sig, 1e-15);
+    EXPECT_EQ(c.process.flex_tau_s, core::Vec3::Zero());  // the first-order parameters are unused
+  }
+  // 30 states: r_f with the linear flexure's σ_r and σ_ṙ (3rd order: σ_ṙ = σ_r β₃/√3), and R_v
+  // without the flexure's rate (what remains: the vibration modes and the 1 mm/s floor)
+  const filter::FilterConfig c21 = filter_config_for(sc, 0, StateModel::kVAtt21);
+  const filter::FilterConfig c30 = filter_config_for(sc, 0, StateModel::kVAtt30);
+  const double b3 = 2.9046 / s.flexure.linear_tau_s.z();
+  const double sr = s.flexure.linear_sigma_m.z(), srd = sr * b3 / std::sqrt(3.0);
+  EXPECT_NEAR(c30.init_lever_flex_sigma_a_m.z(), sr, 1e-15);
+  EXPECT_NEAR(c30.init_lever_flex_rate_sigma_a_mps.z(), srd, 1e-4 * srd);
+  EXPECT_NEAR(c30.process.lever_flex_beta_per_s.z(), srd / sr, 1e-4 * srd / sr);
+  const double var21 = std::pow(c21.vel_meas_sigma_a_mps.z(), 2), var30 = std::pow(c30.vel_meas_sigma_a_mps.z(), 2);
+  EXPECT_NEAR(var21 - var30, srd * srd, 1e-4 * srd * srd);
+  // the other models carry no lever-arm flexure
+  EXPECT_EQ(c21.init_lever_flex_sigma_a_m, core::Vec3::Zero());
+  EXPECT_EQ(filter_config_for(sc, 0, StateModel::kVAtt24).process.lever_flex_beta_per_s, core::Vec3::Zero());
+}
+
 TEST(Tuning, MeasurementNoiseFromFlexureVibrationAndMins) {
   sim::Scenario sc = sim::default_scenario();
   const sim::SimuSpec& s = sc.simu[0];

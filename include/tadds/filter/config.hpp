@@ -29,7 +29,12 @@ struct FilterConfig {
   core::Vec3 init_gyro_bias_sigma_b_radps = core::Vec3::Constant(4.84813681109536e-6);  ///< 1 °/h
   core::Vec3 init_mount_sigma_b_rad = core::Vec3::Constant(0.0174532925199433);         ///< ζ_stat, 1°
   core::Vec3 init_flex_sigma_b_rad = core::Vec3::Zero();  ///< ζ_flex(0) (all layouts: part of φ(0))
+  /// ζ̇_flex(0) of the second-order flexure (24 states; its stationary 1σ β σ). Uncorrelated with
+  /// ζ_flex(0) (a stationary process and its rate are), so it has no share in φ(0).
+  core::Vec3 init_flex_rate_sigma_b_radps = core::Vec3::Zero();
   core::Vec3 init_lever_arm_sigma_a_m = core::Vec3::Constant(0.05);
+  core::Vec3 init_lever_flex_sigma_a_m = core::Vec3::Zero();         ///< r_f(0) (30 states)
+  core::Vec3 init_lever_flex_rate_sigma_a_mps = core::Vec3::Zero();  ///< ṙ_f(0) (30 states)
   // ---- process noise (continuous densities) ----
   ProcessNoise process;
   bool transport_rate_terms = true;  ///< see process_model.hpp
@@ -67,6 +72,13 @@ StateCov<L> initial_covariance(const FilterConfig& c, const core::Mat3& C_bn0) {
     p.template block<3, 3>(L::kZetaFlex, L::kZetaFlex) = pf;
     p.template block<3, 3>(L::kPhi, L::kZetaFlex) = -C_bn0 * pf;
     p.template block<3, 3>(L::kZetaFlex, L::kPhi) = -pf * C_bn0.transpose();
+  }
+  if constexpr (kHasFlexRate<L>) {
+    p.template block<3, 3>(L::kZetaFlexRate, L::kZetaFlexRate) = d(c.init_flex_rate_sigma_b_radps);
+  }
+  if constexpr (kHasLeverFlex<L>) {
+    p.template block<3, 3>(L::kLeverFlex, L::kLeverFlex) = d(c.init_lever_flex_sigma_a_m);
+    p.template block<3, 3>(L::kLeverFlexRate, L::kLeverFlexRate) = d(c.init_lever_flex_rate_sigma_a_mps);
   }
   // Without a ζ_flex state (V, and the 18-state model with ζ̇ = 0) the flexure at t0 is not part of
   // a constant ζ: its share of φ(0) stays in P_φφ above as an independent uncertainty.

@@ -68,18 +68,26 @@ class Ekf {
   Vec& x() { return x_; }
   const Cov& P() const { return p_; }
 
-  /// P ← Φ P Φᵀ + Q_d with Φ = I except rows 0..5 and the ζ_flex decay (see process_model.hpp).
-  /// Φ = A D with D the flex decay and A the top rows (A's ζ columns are zero, so A D = Φ).
+  /// P ← Φ P Φᵀ + Q_d with Φ = I except rows 0..5 and the flexure blocks (see process_model.hpp).
+  /// Φ = A D with D the flexure blocks' Φ and A the top rows (A's flexure columns are zero, so
+  /// A D = Φ).
   void propagate(const DiscreteModel<L>& d) {
     constexpr int N = L::kN;
     constexpr int R = N - kDyn;
     if constexpr (kHasFlex<L>) {
-      if (d.flex_decay != core::Vec3::Ones()) {
-        const auto dd = d.flex_decay.asDiagonal();
-        p_.template middleRows<3>(L::kZetaFlex) = (dd * p_.template middleRows<3>(L::kZetaFlex)).eval();
-        p_.template middleCols<3>(L::kZetaFlex) = (p_.template middleCols<3>(L::kZetaFlex) * dd).eval();
-        x_.template segment<3>(L::kZetaFlex) = x_.template segment<3>(L::kZetaFlex).cwiseProduct(d.flex_decay);
+      constexpr int F = kFlexDim<L>;
+      if (!d.flex_phi.isIdentity(0.0)) {
+        const auto& D = d.flex_phi;
+        p_.template middleRows<F>(L::kZetaFlex) = (D * p_.template middleRows<F>(L::kZetaFlex)).eval();
+        p_.template middleCols<F>(L::kZetaFlex) = (p_.template middleCols<F>(L::kZetaFlex) * D.transpose()).eval();
+        x_.template segment<F>(L::kZetaFlex) = (D * x_.template segment<F>(L::kZetaFlex)).eval();
       }
+    }
+    if constexpr (kHasLeverFlex<L>) {
+      const auto& D = d.lever_flex_phi;
+      p_.template middleRows<6>(L::kLeverFlex) = (D * p_.template middleRows<6>(L::kLeverFlex)).eval();
+      p_.template middleCols<6>(L::kLeverFlex) = (p_.template middleCols<6>(L::kLeverFlex) * D.transpose()).eval();
+      x_.template segment<6>(L::kLeverFlex) = (D * x_.template segment<6>(L::kLeverFlex)).eval();
     }
     const auto& t = d.phi_top;
     const Eigen::Matrix<double, kDyn, N> m = t * p_;  // rows 0..5 of Φ P

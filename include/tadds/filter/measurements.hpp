@@ -6,6 +6,8 @@
 //   V_m^comp = V_m^n + C_an [(ω_ia^a − ω_ie^a) × r^a],   ω_ea^a = ω_ia^a − C_na ω_ie^n
 //   z_v = Ṽ_s^n − V_m^comp = δV + C_an [ω_ea^a×] δr + v_v           (eq. 8; exactly linear)
 //   H_v = [ I  0  0  0  0  0  C_an[ω_ea^a×] ]
+// v_v = C_an (ω_ea^a × r_f + ṙ_f) is the linear flexure; the 30-state layout carries r_f, ṙ_f as
+// states, so h gains C_an [ω_ea^a×] r_f + C_an ṙ_f and only the rest stays in R.
 //
 // Attitude matching (paper eqs. 10-15), observation from the computed SIMU attitude C̃_bn, the
 // nominal mounting C̃_ab and the MINS attitude C_an:
@@ -42,13 +44,23 @@ struct VelocityMatch {
 
   template <class L>
   core::Vec3 h(const StateVec<L>& x) const {
-    return x.template segment<3>(L::kDv) + C_an * omega_ea_a().cross(x.template segment<3>(L::kLeverArm));
+    core::Vec3 r = x.template segment<3>(L::kLeverArm);
+    core::Vec3 v = x.template segment<3>(L::kDv);
+    if constexpr (kHasLeverFlex<L>) {
+      r += x.template segment<3>(L::kLeverFlex);
+      v += C_an * x.template segment<3>(L::kLeverFlexRate);
+    }
+    return v + C_an * omega_ea_a().cross(r);
   }
   template <class L>
   MeasJac<L, 3> H() const {
     MeasJac<L, 3> j = MeasJac<L, 3>::Zero();
     j.template block<3, 3>(0, L::kDv).setIdentity();
     j.template block<3, 3>(0, L::kLeverArm) = C_an * core::skew(omega_ea_a());
+    if constexpr (kHasLeverFlex<L>) {
+      j.template block<3, 3>(0, L::kLeverFlex) = C_an * core::skew(omega_ea_a());
+      j.template block<3, 3>(0, L::kLeverFlexRate) = C_an;
+    }
     return j;
   }
 };

@@ -6,6 +6,8 @@
 //   φ̇  = −[ω_in×] φ − C_bn ε_g + (∂ω_en/∂V) δV − C_bn w_g                                 (2)
 //   ε̇_a = w_ba,  ε̇_g = w_bg  (random constants in the paper: w_b* = 0 by default)        (3, 4)
 //   ζ̇_stat = 0,  ζ̇_flex = η_ζ (or −ζ_flex/τ + η_ζ, see ProcessNoise::flex_tau_s),  δṙ = 0  (17, 18, 9)
+//   24, 30 states: ζ̈_flex = −β² ζ_flex − 2β ζ̇_flex + η  (critically damped, ProcessNoise::flex2_*)
+//   30 states: r̈_f = −β_r² r_f − 2β_r ṙ_f + η_r  (linear flexure, ProcessNoise::lever_flex_*)
 //
 // with f^n = C_bn f^b. This is the exact first-order Jacobian of the nonlinear error dynamics
 // with respect to the states (tests/filter/test_process_model.cpp checks it against numerical
@@ -21,8 +23,12 @@
 // Discretisation over a step Δt (configurable; the IMU interval by default):
 //   Φ   = I + FΔt + (FΔt)²/2
 //   Q_d = Q_cΔt + (F Q_c + Q_c Fᵀ)Δt²/2 + F Q_c Fᵀ Δt³/3       (Van Loan series, Q_c = G Q Gᵀ)
-// Only rows 0..5 (δV, φ) of F are non-zero (plus the diagonal ζ_flex decay of a Gauss-Markov
-// flexure), so Φ differs from I only there; the filter propagates P with that structure (ekf.hpp).
+// Only rows 0..5 (δV, φ) of F couple states (plus the flexure's own block: the diagonal ζ_flex
+// decay of a first-order Gauss-Markov flexure, or the 2×2 per-axis (ζ_flex, ζ̇_flex) dynamics of
+// the second-order one, discretised exactly), so Φ differs from I only there; the filter
+// propagates P with that structure (ekf.hpp).
+
+#include <cmath>
 
 #include "tadds/core/earth.hpp"
 #include "tadds/core/rotations.hpp"
@@ -49,23 +55,109 @@ struct ProcessNoise {
   /// ζ_flex correlation time [s]: 0 = random walk (paper eq. 18); > 0 = first-order Gauss-Markov
   /// ζ̇_flex = −ζ_flex/τ + η_ζ (bounded: its variance settles at Q_F τ / 2).
   core::Vec3 flex_tau_s = core::Vec3::Zero();
+  /// Layouts with a ζ̇_flex block (24 states): ζ_flex is a critically damped second-order
+  /// Gauss-Markov process, ζ̈ = −β² ζ − 2β ζ̇ + η with η of density q [rad/s²/√Hz]²; its
+  /// stationary variances are q/(4β³) (ζ) and q/(4β) (ζ̇), so q = 4β³σ² for a flexure of 1σ σ.
+  core::Vec3 flex2_beta_per_s = core::Vec3::Zero();         ///< β [1/s] (> 0 per axis)
+  core::Vec3 flex2_noise_radps2_rthz = core::Vec3::Zero();  ///< √q [rad/s²/√Hz]
+  /// Layouts with r_f, ṙ_f blocks (30 states): the lever arm's linear flexure, the same
+  /// critically damped second-order process (per MINS axis, a frame).
+  core::Vec3 lever_flex_beta_per_s = core::Vec3::Zero();       ///< β_r [1/s] (> 0 per axis)
+  core::Vec3 lever_flex_noise_mps2_rthz = core::Vec3::Zero();  ///< √q_r [m/s²/√Hz]
 };
 
-/// Rows 0..5 of Φ, the decay of the ζ_flex block (Φ is the identity elsewhere) and the full Q_d
-/// of one propagation step.
+/// Exact discretisation of one axis of the second-order flexure over dt: x = (ζ, ζ̇),
+///   Φ = e^{−βdt} [[1 + βdt, dt], [−β²dt, 1 − βdt]],
+///   Q_d = q ∫₀^dt e^{−2βs} (s, 1 − βs)ᵀ(s, 1 − βs) ds.
+struct Flex2Step {
+  Eigen::Matrix2d phi;
+  Eigen::Matrix2d qd;
+  static Flex2Step of(double beta, double q, double dt);
+};
+
+inline Flex2Step Flex2Step::of(double beta, double q, double dt) {
+  // I_n = ∫₀^dt sⁿ e^{−a s} ds, a = 2β; the series dt^{n+1} Σ_k (−a dt)^k / (k! (n+k+1)) has no
+  // cancellation for small a·dt (the closed forms lose ~1e-16/(a dt)³), converges for all a·dt.
+  const double a = 2.0 * beta, x = a * dt;
+  double i[3];
+  for (int n = 0; n < 3; ++n) {
+    if (x > 1.0) {
+      const double e = std::exp(-x);
+      i[0] = (1.0 - e) / a;
+      i[1] = (1.0 - e * (1.0 + x)) / (a * a);
+      i[2] = (2.0 - e * (2.0 + 2.0 * x + x * x)) / (a * a * a);
+      break;
+    }
+    double term = 1.0, sum = 0.0;
+    for (int k = 0; k < 40; ++k) {
+      sum += term / (n + k + 1);
+      term *= -x / (k + 1);
+      if (std::fabs(term) < 1e-18) break;
+    }
+    i[n] = sum * std::pow(dt, n + 1);
+  }
+  Flex2Step st;
+  const double e = std::exp(-beta * dt);
+  st.phi << e * (1.0 + beta * dt), e * dt, -e * beta * beta * dt, e * (1.0 - beta * dt);
+  st.qd(0, 0) = q * i[2];
+  st.qd(0, 1) = st.qd(1, 0) = q * (i[1] - beta * i[2]);
+  st.qd(1, 1) = q * (i[0] - 2.0 * beta * i[1] + beta * beta * i[2]);
+  return st;
+}
+
+/// Rows 0..5 of Φ, the flexure block of Φ (Φ is the identity elsewhere) and the full Q_d of one
+/// propagation step.
 template <class L>
 struct DiscreteModel {
+  using FlexPhi = Eigen::Matrix<double, kFlexDim<L>, kFlexDim<L>>;
+  using Phi6 = Eigen::Matrix<double, 6, 6>;
   Eigen::Matrix<double, kDyn, L::kN> phi_top;
-  core::Vec3 flex_decay = core::Vec3::Ones();  ///< e^{−Δt/τ} per axis (1 for a random walk)
+  /// Φ of the flexure block at L::kZetaFlex: diag e^{−Δt/τ} (1 for a random walk) for ζ_flex, or
+  /// the per-axis Flex2Step::phi of (ζ_flex, ζ̇_flex). Unused without a ζ_flex block.
+  FlexPhi flex_phi = FlexPhi::Identity();
+  /// Φ of the (r_f, ṙ_f) block at L::kLeverFlex (per-axis Flex2Step::phi). Unused without it.
+  Phi6 lever_flex_phi = Phi6::Identity();
   StateCov<L> qd;
   /// The full Φ (for tests and reference computations).
   StateCov<L> phi() const {
     StateCov<L> p = StateCov<L>::Identity();
     p.template topRows<kDyn>() = phi_top;
-    if constexpr (kHasFlex<L>) p.template block<3, 3>(L::kZetaFlex, L::kZetaFlex) = flex_decay.asDiagonal();
+    if constexpr (kHasFlex<L>) {
+      p.template block<kFlexDim<L>, kFlexDim<L>>(L::kZetaFlex, L::kZetaFlex) = flex_phi;
+    }
+    if constexpr (kHasLeverFlex<L>) p.template block<6, 6>(L::kLeverFlex, L::kLeverFlex) = lever_flex_phi;
     return p;
   }
 };
+
+namespace detail {
+/// F of a critically damped second-order block: ẋ = v, v̇ = −β² x − 2β v, per axis.
+template <class Cov>
+void second_order_F(Cov& f, int x_off, int v_off, const core::Vec3& beta) {
+  for (int i = 0; i < 3; ++i) {
+    f(x_off + i, v_off + i) = 1.0;
+    f(v_off + i, x_off + i) = -beta[i] * beta[i];
+    f(v_off + i, v_off + i) = -2.0 * beta[i];
+  }
+}
+/// Exact Φ (into the 6×6 block `phi6`, x then v) and Q_d (into `qd`) of that block over dt; the
+/// driving noise density per axis is qc(v, v).
+template <class Cov>
+void second_order_discrete(Eigen::Matrix<double, 6, 6>& phi6, Cov& qd, const Cov& qc, int x_off, int v_off,
+                           const core::Vec3& beta, double dt) {
+  for (int i = 0; i < 3; ++i) {
+    const int x = x_off + i, v = v_off + i;
+    const Flex2Step st = Flex2Step::of(beta[i], qc(v, v), dt);
+    phi6(i, i) = st.phi(0, 0);
+    phi6(i, 3 + i) = st.phi(0, 1);
+    phi6(3 + i, i) = st.phi(1, 0);
+    phi6(3 + i, 3 + i) = st.phi(1, 1);
+    qd(x, x) = st.qd(0, 0);
+    qd(x, v) = qd(v, x) = st.qd(0, 1);
+    qd(v, v) = st.qd(1, 1);
+  }
+}
+}  // namespace detail
 
 template <class L>
 class ProcessModel {
@@ -94,16 +186,20 @@ class ProcessModel {
     return f;
   }
 
-  /// The full F (for tests and documentation), including the ζ_flex decay −1/τ.
-  static StateCov<L> jacobian(const ProcessInputs& in, bool transport_rate_terms = true,
-                              const core::Vec3& flex_tau_s = core::Vec3::Zero()) {
+  /// The full F (for tests and documentation), including the flexure block (ζ_flex decay −1/τ,
+  /// or the second-order (ζ_flex, ζ̇_flex) dynamics) from q.
+  static StateCov<L> jacobian(const ProcessInputs& in, bool transport_rate_terms = true, const ProcessNoise& q = {}) {
     StateCov<L> f = StateCov<L>::Zero();
     f.template topRows<kDyn>() = jacobian_top(in, transport_rate_terms);
-    if constexpr (kHasFlex<L>) {
+    if constexpr (kHasFlexRate<L>) {
+      detail::second_order_F(f, L::kZetaFlex, L::kZetaFlexRate, q.flex2_beta_per_s);
+    } else if constexpr (kHasFlex<L>) {
       for (int i = 0; i < 3; ++i) {
-        if (flex_tau_s[i] > 0.0) f(L::kZetaFlex + i, L::kZetaFlex + i) = -1.0 / flex_tau_s[i];
+        if (q.flex_tau_s[i] > 0.0) f(L::kZetaFlex + i, L::kZetaFlex + i) = -1.0 / q.flex_tau_s[i];
       }
     }
+    if constexpr (kHasLeverFlex<L>)
+      detail::second_order_F(f, L::kLeverFlex, L::kLeverFlexRate, q.lever_flex_beta_per_s);
     return f;
   }
 
@@ -114,17 +210,22 @@ class ProcessModel {
     qc.template block<3, 3>(L::kPhi, L::kPhi) = C_bn * q.gyro_radps_rthz.cwiseAbs2().asDiagonal() * C_bn.transpose();
     qc.template block<3, 3>(L::kAccelBias, L::kAccelBias) = q.accel_bias_rw_mps2_rts.cwiseAbs2().asDiagonal();
     qc.template block<3, 3>(L::kGyroBias, L::kGyroBias) = q.gyro_bias_rw_radps_rts.cwiseAbs2().asDiagonal();
-    if constexpr (kHasFlex<L>) {
+    if constexpr (kHasFlexRate<L>) {
+      qc.template block<3, 3>(L::kZetaFlexRate, L::kZetaFlexRate) = q.flex2_noise_radps2_rthz.cwiseAbs2().asDiagonal();
+    } else if constexpr (kHasFlex<L>) {
       qc.template block<3, 3>(L::kZetaFlex, L::kZetaFlex) = q.flex_rw_rad_rts.cwiseAbs2().asDiagonal();
+    }
+    if constexpr (kHasLeverFlex<L>) {
+      qc.template block<3, 3>(L::kLeverFlexRate, L::kLeverFlexRate) =
+          q.lever_flex_noise_mps2_rthz.cwiseAbs2().asDiagonal();
     }
     return qc;
   }
 
-  /// Φ and Q_d over dt from F (top rows), the ζ_flex correlation times and Q_c. The ζ_flex block
-  /// is discretised exactly: decay e^{−Δt/τ}, Q_d = Q_F τ/2 (1 − e^{−2Δt/τ}); it does not couple to
-  /// rows 0..5 (F has no ζ columns there).
-  static DiscreteModel<L> discretise(const Top& f_top, const StateCov<L>& qc, double dt,
-                                     const core::Vec3& flex_tau_s = core::Vec3::Zero()) {
+  /// Φ and Q_d over dt from F (top rows), the flexure parameters of q and Q_c. The flexure block
+  /// is discretised exactly (first order: decay e^{−Δt/τ}, Q_d = Q_F τ/2 (1 − e^{−2Δt/τ}); second
+  /// order: Flex2Step); it does not couple to rows 0..5 (F has no ζ columns there).
+  static DiscreteModel<L> discretise(const Top& f_top, const StateCov<L>& qc, double dt, const ProcessNoise& q = {}) {
     DiscreteModel<L> d;
     d.phi_top = f_top * dt;
     d.phi_top.template leftCols<kDyn>().diagonal().array() += 1.0;
@@ -134,14 +235,20 @@ class ProcessModel {
     d.qd.template topRows<kDyn>() += (0.5 * dt * dt) * fq;
     d.qd.template leftCols<kDyn>() += (0.5 * dt * dt) * fq.transpose();
     d.qd.template topLeftCorner<kDyn, kDyn>() += (dt * dt * dt / 3.0) * (fq * f_top.transpose());
-    if constexpr (kHasFlex<L>) {
+    if constexpr (kHasFlexRate<L>) {
+      detail::second_order_discrete(d.flex_phi, d.qd, qc, L::kZetaFlex, L::kZetaFlexRate, q.flex2_beta_per_s, dt);
+    } else if constexpr (kHasFlex<L>) {
       for (int i = 0; i < 3; ++i) {
-        const double tau = flex_tau_s[i];
+        const double tau = q.flex_tau_s[i];
         if (!(tau > 0.0)) continue;
         const int k = L::kZetaFlex + i;
-        d.flex_decay[i] = std::exp(-dt / tau);
+        d.flex_phi(i, i) = std::exp(-dt / tau);
         d.qd(k, k) = qc(k, k) * 0.5 * tau * (1.0 - std::exp(-2.0 * dt / tau));
       }
+    }
+    if constexpr (kHasLeverFlex<L>) {
+      detail::second_order_discrete(d.lever_flex_phi, d.qd, qc, L::kLeverFlex, L::kLeverFlexRate,
+                                    q.lever_flex_beta_per_s, dt);
     }
     return d;
   }

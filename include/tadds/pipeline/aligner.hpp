@@ -52,8 +52,10 @@
 namespace tadds::pipeline {
 
 /// Which state model the filter runs. kAuto: the variant's own (V → 15, V&ATT → 21,
-/// V&ATT+wavelet → 18). The others exist for studies (e.g. the 18-state model on raw data).
-enum class StateModel { kAuto, kV15, kVAtt21, kVAtt18 };
+/// V&ATT+wavelet → 18). The others exist for studies (e.g. the 18-state model on raw data) and
+/// for V&ATT with the wing model's flexure: second-order angular flexure (kVAtt24,
+/// filter::LayoutVAtt24), and also the lever arm's linear flexure (kVAtt30, filter::LayoutVAtt30).
+enum class StateModel { kAuto, kV15, kVAtt21, kVAtt18, kVAtt24, kVAtt30 };
 /// Whether the SIMU data is denoised. kAuto: on for V&ATT+wavelet only.
 enum class DenoiseMode { kAuto, kOn, kOff };
 

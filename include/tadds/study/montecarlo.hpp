@@ -36,7 +36,8 @@ struct VariantSpec {
 };
 /// "v", "vatt", "vatt-wavelet" → the paper's three variants; "vatt-rw": V&ATT with the paper's
 /// random-walk flexure (FlexModel::kRandomWalk); "vatt18": the wavelet variant's 18-state model
-/// (ζ̇ = 0) on raw data, to separate the effect of the model from that of the denoising.
+/// (ζ̇ = 0) on raw data, to separate the effect of the model from that of the denoising;
+/// "vatt24": V&ATT with the second-order flexure model (pipeline::StateModel::kVAtt24).
 VariantSpec variant_spec(const std::string& name);
 
 struct MonteCarloConfig {
