@@ -20,8 +20,9 @@ def main(argv):
         roles = set(argv[3].split(","))
     with open(argv[1]) as f:
         s = json.load(f)
-    print("| case | role | transport | bytes | n | lost | p50 µs | p99 µs | p50/udp | p99/udp | p50/dds | p99/dds | target |")
-    print("| --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |")
+    print("| case | role | transport | bytes | n | lost | p50 µs | p99 µs | p50/udp | p99/udp | p50/dds | p99/dds "
+          "| p50/dds by round [95 %] | target |")
+    print("| --- | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |")
     for c in s["cases"]:
         if roles and c["role"] not in roles:
             continue
@@ -32,13 +33,19 @@ def main(argv):
         lat = c["latency_ns"] or {}
         r = c["ratios"]
         target = ""
-        if "within_target" in c:
+        if "target_verdict" in c:
+            target = c["target_verdict"] if c["target_verdict"] == "met" else "**%s**" % c["target_verdict"]
+        elif "within_target" in c:
             target = "met" if c["within_target"] else "**not met**"
-        print("| %s | %s | %s | %d | %d | %d | %s | %s | %s | %s | %s | %s | %s |" % (
+        by_round = ""
+        br = r.get("p50_to_dds_by_round")
+        if br and len(br["per_round"]) >= 2:
+            by_round = "%.2f [%.2f, %.2f]" % (br["geo_mean"], br["ci95_lo"], br["ci95_hi"])
+        print("| %s | %s | %s | %d | %d | %d | %s | %s | %s | %s | %s | %s | %s | %s |" % (
             c["name"], c["role"], c["transport"], c["payload_bytes"], c["samples"]["received"],
             c["samples"]["lost"], fmt(lat.get("p50", 0) * 1e-3 if lat else None),
             fmt(lat.get("p99", 0) * 1e-3 if lat else None), fmt(r["p50_to_udp"], 2), fmt(r["p99_to_udp"], 2),
-            fmt(r["p50_to_dds"], 2), fmt(r["p99_to_dds"], 2), target))
+            fmt(r["p50_to_dds"], 2), fmt(r["p99_to_dds"], 2), by_round, target))
     env = s["environment"]
     print()
     mode = s["settings"]["mode"]

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -61,6 +62,70 @@ CaseStats analyze(const SampleStore& store, const CaseInfo& info, Histogram hist
   return st;
 }
 
+namespace {
+
+/// Two-sided 95 % Student-t quantile for `dof` degrees of freedom.
+double t975(std::size_t dof) {
+  static const double table[] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
+                                 2.201,  2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
+                                 2.080,  2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
+  if (dof >= 1 && dof <= 30) return table[dof - 1];
+  const double z = 1.959964, d = static_cast<double>(dof);
+  return z + (z * z * z + z) / (4.0 * d);  // Cornish-Fisher, < 0.1 % off beyond 30
+}
+
+/// p50 of the answered measured samples per round (rounds without any: absent).
+std::map<std::uint16_t, double> p50_by_round(const CaseResult& c) {
+  std::map<std::uint16_t, std::vector<double>> lat;
+  for (std::uint64_t i = 0; i < c.store->size(); ++i) {
+    const SampleRecord r = c.store->record(i);
+    if (r.phase != Phase::measured || r.recv_ns == 0) continue;
+    lat[r.round].push_back(latency_of(r, c.info));
+  }
+  std::map<std::uint16_t, double> out;
+  for (auto& [k, v] : lat) out[k] = summarize(std::move(v), c.info.name + ": round p50").p50;
+  return out;
+}
+
+}  // namespace
+
+std::optional<RoundRatio> round_ratio(const CaseResult& c, const CaseResult& baseline) {
+  if (!c.store || !baseline.store) return std::nullopt;
+  const auto a = p50_by_round(c), b = p50_by_round(baseline);
+  RoundRatio rr;
+  std::vector<double> logs;
+  for (const auto& [k, pa] : a) {
+    const auto it = b.find(k);
+    if (it == b.end() || !(it->second > 0.0) || !(pa > 0.0)) continue;
+    rr.per_round.push_back(pa / it->second);
+    logs.push_back(std::log(pa / it->second));
+  }
+  if (logs.empty()) return std::nullopt;
+  const double n = static_cast<double>(logs.size());
+  double mean = 0.0;
+  for (double x : logs) mean += x / n;
+  rr.geo_mean = rr.lo = rr.hi = std::exp(mean);
+  if (logs.size() >= 2) {
+    double ss = 0.0;
+    for (double x : logs) ss += (x - mean) * (x - mean);
+    const double half = t975(logs.size() - 1) * std::sqrt(ss / (n - 1.0) / n);
+    rr.lo = std::exp(mean - half);
+    rr.hi = std::exp(mean + half);
+  }
+  return rr;
+}
+
+std::string target_verdict(const CaseResult& c) {
+  if (c.info.role != Role::tadds || !c.ratio_p50_dds) return "";
+  if (c.p50_dds_by_round && c.p50_dds_by_round->per_round.size() >= 2) {
+    const RoundRatio& r = *c.p50_dds_by_round;
+    if (r.hi <= kTargetRatioP50) return "met";
+    if (r.lo > kTargetRatioP50) return "NOT met";
+    return "undecided";
+  }
+  return *c.ratio_p50_dds <= kTargetRatioP50 ? "met" : "NOT met";
+}
+
 void compute_ratios(std::vector<CaseResult>& cases) {
   std::map<std::string, const CaseResult*> by_name;
   for (const auto& c : cases) by_name[c.info.name] = &c;
@@ -82,6 +147,7 @@ void compute_ratios(std::vector<CaseResult>& cases) {
     if (const CaseResult* b = find(c, c.info.baseline_dds)) {
       c.ratio_p50_dds = s.p50 / b->stats.latency_ns->p50;
       c.ratio_p99_dds = s.p99 / b->stats.latency_ns->p99;
+      c.p50_dds_by_round = round_ratio(c, *b);
     }
   }
 }
@@ -133,7 +199,15 @@ nlohmann::json to_json(const CaseResult& c) {
                  {"p99_to_udp", opt(c.ratio_p99_udp)},
                  {"p50_to_dds", opt(c.ratio_p50_dds)},
                  {"p99_to_dds", opt(c.ratio_p99_dds)}};
-  if (i.role == Role::tadds && c.ratio_p50_dds) j["within_target"] = *c.ratio_p50_dds <= kTargetRatioP50;
+  if (c.p50_dds_by_round) {
+    const RoundRatio& r = *c.p50_dds_by_round;
+    j["ratios"]["p50_to_dds_by_round"] = {
+        {"per_round", r.per_round}, {"geo_mean", r.geo_mean}, {"ci95_lo", r.lo}, {"ci95_hi", r.hi}};
+  }
+  if (i.role == Role::tadds && c.ratio_p50_dds) {
+    j["within_target"] = *c.ratio_p50_dds <= kTargetRatioP50;  // the pooled ratio
+    j["target_verdict"] = target_verdict(c);                   // with the rounds' interval
+  }
   nlohmann::json rounds = nlohmann::json::array();
   for (const auto& r : c.rounds)
     rounds.push_back({{"ok", r.ok},
@@ -229,15 +303,21 @@ std::string format_table(const std::vector<CaseResult>& cases) {
   }
   out += "(one-way latency in microseconds; n = answered measured samples)\n\n";
   auto r = [](const std::optional<double>& v) { return v ? fmt::format("{:.2f}", *v) : std::string("-"); };
-  out += fmt::format("{:<{}} {:>10} {:>10} {:>10} {:>10}  {}\n", "case", w, "p50/udp", "p99/udp", "p50/dds", "p99/dds",
-                     "target (p50 <= 1.10 x dds)");
+  out += fmt::format("{:<{}} {:>10} {:>10} {:>10} {:>10} {:>20}  {}\n", "case", w, "p50/udp", "p99/udp", "p50/dds",
+                     "p99/dds", "p50/dds by round", "target (p50 <= 1.10 x dds)");
   for (const auto& c : cases) {
     if (c.info.role == Role::baseline_udp) continue;
-    std::string target;
-    if (c.info.role == Role::tadds && c.ratio_p50_dds) target = *c.ratio_p50_dds <= kTargetRatioP50 ? "met" : "NOT met";
-    out += fmt::format("{:<{}} {:>10} {:>10} {:>10} {:>10}  {}\n", c.info.name, w, r(c.ratio_p50_udp),
-                       r(c.ratio_p99_udp), r(c.ratio_p50_dds), r(c.ratio_p99_dds), target);
+    std::string by_round = "-";
+    if (c.p50_dds_by_round && c.p50_dds_by_round->per_round.size() >= 2) {
+      const RoundRatio& rr = *c.p50_dds_by_round;
+      by_round = fmt::format("{:.2f} [{:.2f}, {:.2f}]", rr.geo_mean, rr.lo, rr.hi);
+    }
+    out += fmt::format("{:<{}} {:>10} {:>10} {:>10} {:>10} {:>20}  {}\n", c.info.name, w, r(c.ratio_p50_udp),
+                       r(c.ratio_p99_udp), r(c.ratio_p50_dds), r(c.ratio_p99_dds), by_round, target_verdict(c));
   }
+  out +=
+      "(p50/dds by round: geometric mean of the per-round p50 ratios [95 % interval]; the verdict uses the "
+      "interval when there are >= 2 rounds: met = all of it <= 1.10, NOT met = all of it above, else undecided)\n";
   return out;
 }
 

@@ -257,6 +257,59 @@ TEST(Ratios, AgainstTheNamedBaselines) {
   EXPECT_NE(error_of([&] { latency::compute_ratios(cases); }).find("'missing'"), std::string::npos);
 }
 
+/// Rounds of 3 measured samples each: one-way latency (rtt/2) of round k = p50s[k] + {-1, 0, +1} us.
+std::shared_ptr<latency::SampleStore> round_store(const std::vector<double>& p50s_us) {
+  auto s = std::make_shared<latency::SampleStore>(3 * p50s_us.size() + 1);
+  const std::uint64_t w = s->begin_send(latency::Phase::warmup, 0, 0);
+  s->mark_received(w, 1'000'000'000);  // a warm-up sample: not part of any round's p50
+  for (std::size_t k = 0; k < p50s_us.size(); ++k) {
+    for (int j = -1; j <= 1; ++j) {
+      const std::int64_t t = 10'000'000 * static_cast<std::int64_t>(k + 1) + j;
+      const std::uint64_t q = s->begin_send(latency::Phase::measured, static_cast<std::uint16_t>(k), t);
+      s->set_sent(q, t, t + 10, true);
+      s->mark_received(q, t + static_cast<std::int64_t>(2000.0 * (p50s_us[k] + j)));
+    }
+  }
+  return s;
+}
+
+TEST(Ratios, PerRoundIntervalAndVerdict) {
+  const auto make = [](const std::vector<double>& a, const std::vector<double>& b) {
+    std::vector<latency::CaseResult> cases(2);
+    cases[0].info = info("case", latency::Role::tadds);
+    cases[0].info.baseline_dds = "dds";
+    cases[1].info = info("dds", latency::Role::baseline_dds);
+    cases[0].store = round_store(a);
+    cases[1].store = round_store(b);
+    for (auto& c : cases) c.stats = latency::analyze(*c.store, c.info);
+    latency::compute_ratios(cases);
+    return cases;
+  };
+  // per-round ratios 1.0, 1.2, 1.0, 1.2: geometric mean sqrt(1.2), interval from their logs
+  // (mean m = ln(1.2)/2, sd s = ln(1.2)/sqrt(3), t(3) = 3.182): exp(m -/+ 3.182 s / 2)
+  auto c = make({100, 120, 100, 120}, {100, 100, 100, 100});
+  ASSERT_TRUE(c[0].p50_dds_by_round.has_value());
+  const auto& r = *c[0].p50_dds_by_round;
+  ASSERT_EQ(r.per_round.size(), 4U);
+  EXPECT_DOUBLE_EQ(r.per_round[1], 1.2);
+  const double m = std::log(1.2) / 2, sd = std::log(1.2) / std::sqrt(3.0);
+  EXPECT_NEAR(r.geo_mean, std::sqrt(1.2), 1e-12);
+  EXPECT_NEAR(r.lo, std::exp(m - 3.182 * sd / 2), 1e-12);
+  EXPECT_NEAR(r.hi, std::exp(m + 3.182 * sd / 2), 1e-12);
+  EXPECT_EQ(latency::target_verdict(c[0]), "undecided");  // [0.92, 1.29] straddles 1.10
+  EXPECT_EQ(latency::to_json(c[0])["target_verdict"], "undecided");
+  EXPECT_NE(latency::format_table(c).find("undecided"), std::string::npos);
+  // tight rounds decide either way
+  EXPECT_EQ(latency::target_verdict(make({101, 102, 101, 102}, {100, 100, 100, 100})[0]), "met");
+  EXPECT_EQ(latency::target_verdict(make({130, 131, 130, 131}, {100, 100, 100, 100})[0]), "NOT met");
+  // one round: no interval, the pooled ratio decides
+  const auto one = make({105}, {100});
+  EXPECT_EQ(one[0].p50_dds_by_round->per_round.size(), 1U);
+  EXPECT_EQ(latency::target_verdict(one[0]), "met");
+  // the baseline is not a tadds case: no verdict
+  EXPECT_EQ(latency::target_verdict(one[1]), "");
+}
+
 std::string tmp_dir() {
   const auto d = std::filesystem::temp_directory_path() / ("tadds_test_latency_" + std::to_string(::getpid()));
   std::filesystem::create_directories(d);

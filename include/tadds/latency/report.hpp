@@ -67,6 +67,16 @@ inline double latency_of(const SampleRecord& r, const CaseInfo& info) {
 /// Statistics of the measured samples in `store`.
 CaseStats analyze(const SampleStore& store, const CaseInfo& info, Histogram histogram = default_histogram());
 
+/// The p50 ratio of a case to its DDS baseline, round by round: the rounds interleave the cases
+/// (`--rounds`), so a case and its baseline share each round's machine state, and the spread of
+/// their ratio over the rounds is what the noise of the machine does to the figure. Geometric
+/// mean and 95 % Student-t interval of the per-round ratios (on their logarithms).
+struct RoundRatio {
+  std::vector<double> per_round;  ///< p50(case, round k) / p50(baseline, round k), rounds with data in both
+  double geo_mean = 0.0;
+  double lo = 0.0, hi = 0.0;  ///< 95 % interval (needs >= 2 rounds; else lo = hi = geo_mean)
+};
+
 struct CaseResult {
   CaseInfo info;
   std::string status = "ok";  ///< "ok", "skipped" (cannot run in this mode), "failed"
@@ -75,7 +85,17 @@ struct CaseResult {
   std::vector<RoundOutcome> rounds;
   std::shared_ptr<const SampleStore> store;  ///< null if the case did not run
   std::optional<double> ratio_p50_udp, ratio_p99_udp, ratio_p50_dds, ratio_p99_dds;
+  std::optional<RoundRatio> p50_dds_by_round;  ///< with both stores present (not with stats alone)
 };
+
+/// Per-round p50 ratio of `c` to `baseline` from their stores (nullopt: a store missing or no
+/// round with answered samples in both).
+std::optional<RoundRatio> round_ratio(const CaseResult& c, const CaseResult& baseline);
+
+/// The verdict on the target for a tadds case: "met" / "NOT met" when the 95 % interval of
+/// the per-round ratio lies below / above kTargetRatioP50, "undecided" when it straddles it; with
+/// one round (no interval) the pooled ratio decides. "" for a case without a DDS ratio.
+std::string target_verdict(const CaseResult& c);
 
 /// Fills the ratios of every case whose baselines ran; throws tadds::Error if a case names a
 /// baseline that is not in `cases`.
