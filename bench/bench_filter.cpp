@@ -117,13 +117,19 @@ BENCHMARK(BM_AttitudeUpdate<filter::LayoutVAtt30>);
 // The whole offline pipeline per SIMU: input checks, (denoiser), mechanization, propagation at
 // 200 Hz, velocity updates at 1 Hz, attitude updates at 20 Hz, estimates at 10 Hz; the samples of
 // one 96 s default-scenario flight, in memory. Items = SIMU samples.
-void BM_AlignerOffline(benchmark::State& state) {
+/// The samples of one 96 s default-scenario flight (seed 1), simulated once.
+const sim::SimResult& default_flight() {
   static const sim::SimResult r = [] {
     sim::SimOptions o;
     o.simu_truth = false;
     o.imu_ideal = false;
     return sim::simulate(sim::default_scenario(), 1, o);
   }();
+  return r;
+}
+
+void BM_AlignerOffline(benchmark::State& state) {
+  const sim::SimResult& r = default_flight();
   const auto variant = static_cast<filter::Variant>(state.range(0));
   const pipeline::AlignerConfig cfg = study::aligner_config_for(r.scenario, 0, variant);
   const auto& nav = r.mins;
@@ -145,12 +151,7 @@ BENCHMARK(BM_AlignerOffline)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMilliseco
 // Same, V&ATT with the wing model (30 states) and the 5 Hz velocity match of the accuracy target;
 // the argument is the covariance propagation step in ms (0: every SIMU sample).
 void BM_AlignerOfflineWing(benchmark::State& state) {
-  static const sim::SimResult r = [] {
-    sim::SimOptions o;
-    o.simu_truth = false;
-    o.imu_ideal = false;
-    return sim::simulate(sim::default_scenario(), 1, o);
-  }();
+  const sim::SimResult& r = default_flight();
   pipeline::AlignerConfig cfg =
       study::aligner_config_for(r.scenario, 0, filter::Variant::kVAtt, pipeline::StateModel::kVAtt30);
   cfg.vel_update_hz = 5.0;

@@ -85,7 +85,8 @@ class Engine final : public EngineBase {
       : cfg_(cfg),
         C_ab_nom_(cfg.q_ab_nominal.normalized().toRotationMatrix()),
         vel_period_(period_ns(cfg.vel_update_hz)),
-        att_period_(filter::kHasZeta<L> ? period_ns(cfg.att_update_hz) : 0) {
+        att_period_(filter::kHasZeta<L> ? period_ns(cfg.att_update_hz) : 0),
+        qc_const_(Model::noise_cov_constant(cfg.filter.process)) {
     R_v_a_ = cfg.filter.vel_meas_sigma_a_mps.cwiseAbs2().asDiagonal();
     R_att_b_ = cfg.filter.att_meas_sigma_b_rad.cwiseAbs2().asDiagonal();
     vel_gate_ = {cfg.filter.vel_gate_nis, cfg.filter.max_consecutive_rejects};
@@ -132,7 +133,7 @@ class Engine final : public EngineBase {
     in.lat_rad = nav_.lat_rad;
     in.h_m = nav_.h_m;
     f_acc_ += Model::jacobian_top(in, cfg_.filter.transport_rate_terms) * s.dt_s;
-    qc_acc_ += Model::noise_cov(in.C_bn, cfg_.filter.process) * s.dt_s;
+    qc_top_acc_ += Model::noise_cov_top(in.C_bn, cfg_.filter.process) * s.dt_s;
     t_acc_ += s.dt_s;
     if (cfg_.propagation_step_s <= 0.0 || t_acc_ >= cfg_.propagation_step_s * (1.0 - 1e-9)) flush_propagation();
 
@@ -293,13 +294,14 @@ class Engine final : public EngineBase {
   void flush_propagation() {
     if (t_acc_ <= 0.0) return;
     const Top f = f_acc_ / t_acc_;
-    const Cov qc = qc_acc_ / t_acc_;
+    Cov qc = qc_const_;  // the constant part, plus the attitude-dependent one averaged over the step
+    qc.template topLeftCorner<filter::kDyn, filter::kDyn>() += qc_top_acc_ / t_acc_;
     ekf_.propagate(Model::discretise(f, qc, t_acc_, cfg_.filter.process));
     clear_accumulator();
   }
   void clear_accumulator() {
     f_acc_.setZero();
-    qc_acc_.setZero();
+    qc_top_acc_.setZero();
     t_acc_ = 0.0;
   }
 
@@ -334,7 +336,9 @@ class Engine final : public EngineBase {
   filter::Ekf<L> ekf_;
   Cov p0_ = Cov::Identity();
   Top f_acc_ = Top::Zero();
-  Cov qc_acc_ = Cov::Zero();
+  const Cov qc_const_;  // Model::noise_cov_constant of the configuration
+  Eigen::Matrix<double, filter::kDyn, filter::kDyn> qc_top_acc_ =
+      Eigen::Matrix<double, filter::kDyn, filter::kDyn>::Zero();
   double t_acc_ = 0.0;
   TimeNs next_vel_ = kNever, next_att_ = kNever;
   Mat3 C_an_last_ = Mat3::Identity(), C_bn_last_ = Mat3::Identity();

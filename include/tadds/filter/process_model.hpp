@@ -204,10 +204,25 @@ class ProcessModel {
   }
 
   /// Q_c = G Q Gᵀ (continuous): G maps w_a, w_g through C_bn (eq. 19 G), the rest directly.
+  /// = noise_cov_constant(q) plus noise_cov_top(C_bn, q) in rows/columns 0..5.
   static StateCov<L> noise_cov(const core::Mat3& C_bn, const ProcessNoise& q) {
+    StateCov<L> qc = noise_cov_constant(q);
+    qc.template topLeftCorner<kDyn, kDyn>() += noise_cov_top(C_bn, q);
+    return qc;
+  }
+
+  /// The part of Q_c that depends on the attitude: the δV and φ blocks (rows/columns 0..5). The
+  /// pipeline averages it over a propagation step; the rest of Q_c is constant.
+  static Eigen::Matrix<double, kDyn, kDyn> noise_cov_top(const core::Mat3& C_bn, const ProcessNoise& q) {
+    Eigen::Matrix<double, kDyn, kDyn> t = Eigen::Matrix<double, kDyn, kDyn>::Zero();
+    t.template block<3, 3>(L::kDv, L::kDv) = C_bn * q.accel_mps2_rthz.cwiseAbs2().asDiagonal() * C_bn.transpose();
+    t.template block<3, 3>(L::kPhi, L::kPhi) = C_bn * q.gyro_radps_rthz.cwiseAbs2().asDiagonal() * C_bn.transpose();
+    return t;
+  }
+
+  /// The constant part of Q_c: bias random walks and the flexure driving noises.
+  static StateCov<L> noise_cov_constant(const ProcessNoise& q) {
     StateCov<L> qc = StateCov<L>::Zero();
-    qc.template block<3, 3>(L::kDv, L::kDv) = C_bn * q.accel_mps2_rthz.cwiseAbs2().asDiagonal() * C_bn.transpose();
-    qc.template block<3, 3>(L::kPhi, L::kPhi) = C_bn * q.gyro_radps_rthz.cwiseAbs2().asDiagonal() * C_bn.transpose();
     qc.template block<3, 3>(L::kAccelBias, L::kAccelBias) = q.accel_bias_rw_mps2_rts.cwiseAbs2().asDiagonal();
     qc.template block<3, 3>(L::kGyroBias, L::kGyroBias) = q.gyro_bias_rw_radps_rts.cwiseAbs2().asDiagonal();
     if constexpr (kHasFlexRate<L>) {
