@@ -83,8 +83,35 @@
 
     <!-- ================================= IMU stream (ImuSample) ================================ -->
 
-    <!-- Best effort, keep last; deadline 15 ms = 3 periods at 200 Hz. Readers hold up to 256
-         SIMU instances (the Fast DDS default of 10 would silently refuse the 11th SIMU). -->
+    <!-- The default IMU stream (dds::ProfileNames): best effort, keep last, no QoS deadline.
+         Readers hold up to 256 SIMU instances (the Fast DDS default of 10 would silently refuse
+         the 11th SIMU). The deadline (3 sample periods) is kept by the alignment participant
+         itself (AlignmentNodeConfig::imu_deadline_periods): Fast DDS 2.9 re-arms a deadline timer
+         on its event thread at every write and every reception, which costs +16-25 us one way per
+         sample on these 2-vCPU machines (docs/performance.md, "The deadline's cost"). -->
+    <data_writer profile_name="tadds.imu.low_latency.writer">
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
+      </topic>
+    </data_writer>
+    <data_reader profile_name="tadds.imu.low_latency.reader">
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+        <resourceLimitsQos><max_samples>65536</max_samples><max_instances>256</max_instances><max_samples_per_instance>256</max_samples_per_instance></resourceLimitsQos>
+      </topic>
+    </data_reader>
+
+    <!-- tadds.imu: the same stream with the DDS deadline QoS, 15 ms = 3 periods at 200 Hz, for
+         networks that watch deadlines in DDS itself (other vendors' readers, monitors). Both ends
+         must use it: a reader with a deadline does not match a writer without one. -->
     <data_writer profile_name="tadds.imu.writer">
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>
@@ -107,33 +134,7 @@
       </topic>
     </data_reader>
 
-    <!-- Low-latency IMU stream: tadds.imu without the deadline. Fast DDS 2.9 re-arms a deadline
-         timer on its event thread at every write and every reception; on these 2-vCPU machines
-         that costs about 15-25 us per sample (docs/performance.md, "The deadline's cost"). Use it
-         where latency matters more than the deadline-missed callback: the alignment participant
-         still flags gaps and sequence jumps from the samples themselves (health IMU_GAP). Pair
-         both ends with it: a reader with a deadline does not match a writer without one. -->
-    <data_writer profile_name="tadds.imu.low_latency.writer">
-      <qos>
-        <reliability><kind>BEST_EFFORT</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
-      </qos>
-      <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>32</depth></historyQos>
-      </topic>
-    </data_writer>
-    <data_reader profile_name="tadds.imu.low_latency.reader">
-      <qos>
-        <reliability><kind>BEST_EFFORT</kind></reliability>
-        <durability><kind>VOLATILE</kind></durability>
-      </qos>
-      <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
-        <resourceLimitsQos><max_samples>65536</max_samples><max_instances>256</max_instances><max_samples_per_instance>256</max_samples_per_instance></resourceLimitsQos>
-      </topic>
-    </data_reader>
-
-    <!-- Same for a 100 Hz SIMU: deadline 30 ms = 3 periods. -->
+    <!-- tadds.imu for a 100 Hz SIMU: deadline 30 ms = 3 periods. -->
     <data_writer profile_name="tadds.imu.100hz.writer">
       <qos>
         <reliability><kind>BEST_EFFORT</kind></reliability>

@@ -31,6 +31,7 @@ struct AlignOptions {
   bool exit_when_done = false;
   double duration_s = 0.0;
   std::optional<std::uint32_t> mins_source_id;
+  double imu_deadline_periods = 3.0;  ///< live: the node's own IMU deadline [sample periods] (0: off)
   DdsOptions dds;
 };
 

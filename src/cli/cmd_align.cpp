@@ -124,6 +124,11 @@ void register_align(CLI::App& app, Context& ctx) {
   sub->add_option("--duration", o->duration_s, "live: finish and exit after this many seconds (0: until Ctrl-C)")
       ->capture_default_str();
   sub->add_option("--mins-source", o->mins_source_id, "live: follow this NavSolution source_id (default: the first)");
+  sub->add_option("--imu-deadline-periods", o->imu_deadline_periods,
+                  "live: report a SIMU silent for this many sample periods as a missed deadline, where the IMU "
+                  "reader profile is best effort without a QoS deadline, like the default (0: off)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   add_dds_options(*sub, o->dds);
   add_profile_option(*sub, "--qos-imu-reader", o->dds.profiles.imu_reader, "live: ImuSample reader");
   add_profile_option(*sub, "--qos-nav-reader", o->dds.profiles.nav_reader, "live: NavSolution reader");

@@ -37,6 +37,7 @@ int run_align_live(const AlignOptions& o) {
   cfg.topics = o.dds.topics;
   cfg.profiles = o.dds.profiles;
   cfg.mins_source_id = o.mins_source_id;
+  cfg.imu_deadline_periods = o.imu_deadline_periods;
   cfg.config_for = [&](std::uint32_t id) -> std::optional<pipeline::AlignerConfig> {
     if (!selected.empty() && selected.count(id) == 0) return std::nullopt;
     std::size_t st = 0;

@@ -82,7 +82,8 @@ void add_matrix_options(CLI::App& sub, MatrixOptions& o) {
       ->delimiter(',')
       ->capture_default_str();
   sub.add_option("--qos", o.qos,
-                 "endpoint profile sets (NAME.writer / NAME.reader in the QoS file); auto = the type's own set")
+                 "endpoint profile sets (NAME.writer / NAME.reader in the QoS file); auto = the type's default set, as "
+                 "the tadds roles use it")
       ->delimiter(',')
       ->capture_default_str();
   sub.add_option("--baselines", o.baselines, "udp, dds, or none")

@@ -299,7 +299,7 @@ void register_run(CLI::App& app, Context& ctx) {
   sub->add_option("--timeout", o->timeout_s, "give up (and stop the children) after this many seconds")
       ->capture_default_str();
   add_dds_options(*sub, o->dds);
-  // The IMU link's profiles, e.g. tadds.imu.low_latency.writer/.reader (no deadline). --reliable
+  // The IMU link's profiles, e.g. tadds.imu.writer/.reader (with the DDS deadline). --reliable
   // chooses its own and does not mix with these.
   add_profile_option(*sub, "--qos-imu-writer", o->dds.profiles.imu_writer, "ImuSample writer (the simu process)");
   add_profile_option(*sub, "--qos-imu-reader", o->dds.profiles.imu_reader, "ImuSample reader (the align process)");

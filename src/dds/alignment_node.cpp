@@ -2,12 +2,19 @@
 
 #include <fmt/format.h>
 
+#include <chrono>
 #include <cmath>
 
 #include "tadds/core/error.hpp"
 #include "tadds/dds/convert.hpp"
 
 namespace tadds::dds {
+namespace {
+std::int64_t steady_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+}  // namespace
 
 AlignmentNode::AlignmentNode(Participant& participant, AlignmentNodeConfig cfg)
     : cfg_(std::move(cfg)), participant_(&participant) {
@@ -32,6 +39,8 @@ AlignmentNode::AlignmentNode(QosProfiles profiles, int domain_id, AlignmentNodeC
 void AlignmentNode::start() {
   if (!cfg_.config_for) throw Error("AlignmentNode: config_for is not set (the Aligner configuration per sensor_id)");
   if (!(cfg_.nav_history_s >= 0.0)) throw Error("AlignmentNode: nav_history_s must be >= 0");
+  if (!(cfg_.imu_deadline_periods >= 0.0) || !std::isfinite(cfg_.imu_deadline_periods))
+    throw Error("AlignmentNode: imu_deadline_periods must be finite and >= 0 (0: off)");
   // Fixed order: the worker first (readers may deliver at once), then writer, readers.
   worker_ = std::thread([this] { worker(); });
   try {
@@ -51,9 +60,13 @@ void AlignmentNode::start() {
         *participant_, cfg_.topics.imu, cfg_.profiles.imu_reader,
         [this](const tadds::ImuSample& m, const fdds::SampleInfo& info) {
           any_sample_ = true;
-          enqueue(ImuItem{from_msg(m), m.sensor_id(), info.instance_handle, info.publication_handle});
+          enqueue(ImuItem{from_msg(m), m.sensor_id(), info.instance_handle, info.publication_handle, steady_ns()});
         },
         [this](const EndpointEvent& e) { on_event(e, true); });
+    // The node's own IMU deadline only where Fast DDS has none and the stream is a live one.
+    const fdds::DataReaderQos q = imu_reader_->get()->get_qos();
+    node_deadline_ = cfg_.imu_deadline_periods > 0.0 && q.deadline().period == eprosima::fastrtps::c_TimeInfinite &&
+                     q.reliability().kind == fdds::BEST_EFFORT_RELIABILITY_QOS;
   } catch (...) {
     {
       std::lock_guard<std::mutex> lk(mutex_);
@@ -95,10 +108,22 @@ void AlignmentNode::enqueue(Item item) {
 
 void AlignmentNode::worker() {
   std::unique_lock<std::mutex> lk(mutex_);
+  const auto ready = [&] { return stop_ || !queue_.empty(); };
   for (;;) {
-    cv_.wait(lk, [&] { return stop_ || !queue_.empty(); });
+    // Idle: sleep until a sample comes or, with the node's IMU deadline, until the earliest one.
+    if (node_deadline_ && next_deadline_check_ns_ != INT64_MAX) {
+      cv_.wait_until(lk, std::chrono::steady_clock::time_point(std::chrono::nanoseconds(next_deadline_check_ns_)),
+                     ready);
+    } else {
+      cv_.wait(lk, ready);
+    }
     if (queue_.empty()) {
       if (stop_) return;
+      if (node_deadline_) {
+        lk.unlock();
+        check_node_deadlines(steady_ns());
+        lk.lock();
+      }
       continue;
     }
     Item item = std::move(queue_.front());
@@ -267,6 +292,12 @@ void AlignmentNode::handle(const ImuItem& m) {
   }
   s->instance = m.instance;
   s->publication = m.publication;
+  if (node_deadline_ && std::isfinite(m.s.dt_s) && m.s.dt_s > 0.0) {
+    s->last_arrival_ns = m.arrival_ns;
+    s->limit_ns = static_cast<std::int64_t>(cfg_.imu_deadline_periods * m.s.dt_s * 1e9);
+    s->silent = false;
+    next_deadline_check_ns_ = std::min(next_deadline_check_ns_, s->last_arrival_ns + s->limit_ns);
+  }
   if (s->deadline_pending) {
     s->deadline_pending = false;
     s->aligner->raise_health(pipeline::kHealthDeadlineMissed);
@@ -281,6 +312,35 @@ void AlignmentNode::handle(const DeadlineItem& d) {
   // that simply ended (its last sample is always followed by a missed deadline) is not degraded.
   for (auto& [id, s] : sensors_) {
     if (!d.imu || s.instance == d.instance) s.deadline_pending = true;
+  }
+}
+
+void AlignmentNode::check_node_deadlines(std::int64_t now_ns) {
+  // Like a reader's requested deadline, per sensor (instance), but reported once per silence.
+  std::int64_t next = INT64_MAX;
+  std::vector<std::pair<std::uint32_t, std::int64_t>> missed;  // sensor, silence [ns]
+  for (auto& [id, s] : sensors_) {
+    if (s.limit_ns <= 0 || s.silent) continue;
+    const std::int64_t due = s.last_arrival_ns + s.limit_ns;
+    if (now_ns >= due) {
+      s.silent = true;
+      s.deadline_pending = true;
+      missed.emplace_back(id, now_ns - s.last_arrival_ns);
+    } else {
+      next = std::min(next, due);
+    }
+  }
+  next_deadline_check_ns_ = next;
+  if (missed.empty()) return;
+  {
+    std::lock_guard<std::mutex> lk(mutex_);
+    counters_.deadline_missed += missed.size();
+  }
+  for (const auto& [id, silence_ns] : missed) {
+    log(pipeline::LogLevel::kWarn,
+        fmt::format("alignment node: topic '{}': sensor {}: no sample for {:.1f} ms, over the deadline of {:g} "
+                    "sample periods (supervised by the node: the reader profile has none)",
+                    cfg_.topics.imu, id, static_cast<double>(silence_ns) * 1e-6, cfg_.imu_deadline_periods));
   }
 }
 

@@ -183,6 +183,9 @@ TEST(CliAlign, BadArgumentsAndMissingFilesAreNamed) {
   const Cmd e = run("align --offline --mins /nonexistent.csv --simu b --out " + (files().dir / "x.csv").string());
   EXPECT_EQ(e.rc, 1);
   EXPECT_NE(e.out.find("/nonexistent.csv"), std::string::npos) << e.out;
+  const Cmd d = run("align --imu-deadline-periods -1 --duration 0.1");
+  EXPECT_NE(d.rc, 0);
+  EXPECT_NE(d.out.find("--imu-deadline-periods"), std::string::npos) << d.out;
 }
 
 TEST(CliMonteCarlo, SameBytesWhateverTheThreadCountAndPlotsDrawn) {

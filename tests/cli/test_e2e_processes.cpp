@@ -68,17 +68,18 @@ TEST(EndToEnd, RunOverDdsAsProcessesEqualsOfflineTo1e9) {
   EXPECT_GT(a.at("vel_updates"), 90.0);
 }
 
-TEST(EndToEnd, RunWithTheLowLatencyImuProfiles) {
-  const fs::path d = tmp_dir("e2e_low_latency");
+TEST(EndToEnd, RunWithTheDdsDeadlineImuProfiles) {
+  // The default IMU link has no QoS deadline (the node keeps it); tadds.imu carries the DDS one.
+  const fs::path d = tmp_dir("e2e_dds_deadline");
   const Cmd live =
-      run("run --speed 16 --no-plots --seed 5 --timeout 120 --qos-imu-writer tadds.imu.low_latency.writer "
-          "--qos-imu-reader tadds.imu.low_latency.reader --out " +
+      run("run --speed 16 --no-plots --seed 5 --timeout 120 --qos-imu-writer tadds.imu.writer "
+          "--qos-imu-reader tadds.imu.reader --out " +
           (d / "run").string() + dds_args());
   ASSERT_EQ(live.rc, 0) << live.out;
   EXPECT_NE(live.out.find("converged"), std::string::npos) << live.out;
   EXPECT_GT(last_row(d / "run" / "align_1.csv").at("vel_updates"), 90.0);
   // --reliable picks its own IMU profiles: an explicit one with it is an error, not silently dropped.
-  const Cmd both = run("run --reliable --qos-imu-writer tadds.imu.low_latency.writer --out " + (d / "x").string());
+  const Cmd both = run("run --reliable --qos-imu-writer tadds.imu.writer --out " + (d / "x").string());
   EXPECT_NE(both.rc, 0);
   EXPECT_NE(both.out.find("--qos-imu-writer"), std::string::npos) << both.out;
   EXPECT_NE(both.out.find("--reliable"), std::string::npos) << both.out;

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "dds_test_util.hpp"
+#include "tadds/core/error.hpp"
 #include "tadds/core/units.hpp"
 #include "tadds/dds/alignment_node.hpp"
 #include "tadds/dds/publishers.hpp"
@@ -252,6 +253,8 @@ TEST(AlignmentNode, ReliableRunEqualsOfflinePipeline) {
   EXPECT_NEAR(got->q_ab.angularDistance(ref.q_ab), 0.0, 1e-9);
   EXPECT_EQ(node.node->counters().publisher_restarts, 0u);
   EXPECT_GT(node.node->counters().states_published, 900u);  // 10 Hz over 96 s
+  // A reliable IMU profile is a replay: the node keeps no deadline of its own on it.
+  EXPECT_EQ(node.node->counters().deadline_missed, 0u);
 }
 
 TEST(AlignmentNode, ThreeSimusAlignToTheirOwnTruth) {
@@ -488,6 +491,58 @@ TEST(AlignmentNode, BestEffortWithDroppedSamplesConvergesAndReportsGaps) {
   }
   EXPECT_TRUE(flagged);
   EXPECT_FALSE(e->health & pipeline::kHealthDeadlineMissed);
+  // Fast DDS reports this profile's QoS deadline; the node does not keep a second one.
+  EXPECT_EQ(node.log_text().find("supervised by the node"), std::string::npos);
+}
+
+TEST(AlignmentNode, DefaultImuProfileDeadlineIsKeptByTheNode) {
+  // The default IMU profile has no QoS deadline (Fast DDS's per-sample deadline timers are its
+  // main latency cost); the node keeps the 3-period deadline itself and reports it the same way.
+  const SimRun& run = default_run();
+  const auto t = topics();
+  const dds::ProfileNames n;
+  Node node(t, n.imu_reader, rd(kNavLossless), [&](std::uint32_t id) { return config_of(run.sc, id, 1.0); });
+  Publishers pub(t, w(kNavLossless), n.imu_writer, {1});
+  ASSERT_TRUE(pub.mins.writer().wait_for_readers(1, 10s));
+  ASSERT_TRUE(pub.simu[1]->writer().wait_for_readers(1, 10s));
+  PublishPlan plan;
+  plan.speed = 50.0;  // 0.1 ms of wall time between SIMU samples; the deadline is 3 x dt_s = 15 ms
+  plan.skip_imu = [&](std::uint32_t, const core::ImuIncrement& m) {
+    if (m.stamp_ns == s_to_ns(50.0)) std::this_thread::sleep_for(60ms);  // the link stalls once
+    return false;
+  };
+  publish(pub, run.r, plan);
+  std::this_thread::sleep_for(300ms);
+  ASSERT_TRUE(node.node->wait_idle(10s));
+  node.node->finish();
+  EXPECT_GE(node.node->counters().deadline_missed, 1u);
+  const std::string log = node.log_text();
+  EXPECT_NE(log.find("sensor 1: no sample for"), std::string::npos) << log;
+  EXPECT_NE(log.find("supervised by the node"), std::string::npos) << log;
+  bool flagged = false;
+  for (const auto& x : node.of(1)) {
+    const double ts = core::ns_to_s(x.stamp_ns);
+    if (ts >= 50.0 && ts < 52.0 && (x.health & pipeline::kHealthDeadlineMissed)) flagged = true;
+  }
+  EXPECT_TRUE(flagged);
+  // The end of the stream is reported (counted, logged) but does not degrade the last state.
+  const auto e = node.node->latest(1);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_FALSE(e->health & pipeline::kHealthDeadlineMissed);
+  EXPECT_TRUE(e->health & pipeline::kHealthConverged);
+}
+
+TEST(AlignmentNode, NodeDeadlineConfigErrorsAreNamed) {
+  dds::AlignmentNodeConfig c;
+  c.topics = topics();
+  c.config_for = [](std::uint32_t) { return std::optional<pipeline::AlignerConfig>{}; };
+  c.imu_deadline_periods = -1.0;
+  try {
+    dds::AlignmentNode node(dds::QosProfiles::load(test::source_qos_file()), test::test_domain_id(), c);
+    FAIL() << "a negative imu_deadline_periods was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("imu_deadline_periods"), std::string::npos) << e.what();
+  }
 }
 
 TEST(AlignmentNode, RestartedSimuPublisherRestartsItsAlignment) {

@@ -10,6 +10,7 @@
 #include "dds_test_util.hpp"
 #include "tadds/core/error.hpp"
 #include "tadds/dds/latency/experiment.hpp"
+#include "tadds/dds/topics.hpp"
 
 namespace tadds {
 namespace {
@@ -56,7 +57,11 @@ TEST(LatencyTypes, SpecsAndErrors) {
   EXPECT_EQ(ddl::parse_type_spec("nav").project_qos_set(), "tadds.nav");
   // The project's variants of a type's set count as its own (role tadds); other sets do not.
   const auto imu = ddl::parse_type_spec("imu");
+  EXPECT_EQ(imu.project_qos_set(), "tadds.imu.low_latency");  // "auto": the default IMU profile
+  EXPECT_EQ(imu.project_qos_set() + ".writer", dds::ProfileNames{}.imu_writer);
+  EXPECT_EQ(imu.project_qos_set() + ".reader", dds::ProfileNames{}.imu_reader);
   EXPECT_TRUE(imu.is_project_qos_set("tadds.imu"));
+  EXPECT_TRUE(imu.is_project_qos_set("tadds.imu.reliable"));
   EXPECT_TRUE(imu.is_project_qos_set("tadds.imu.low_latency"));
   EXPECT_FALSE(imu.is_project_qos_set("tadds.imux"));
   EXPECT_FALSE(imu.is_project_qos_set("tadds.latency.best_effort"));
@@ -104,20 +109,27 @@ TEST_F(LatencyDds, DataSharingWithAKeyedTypeIsRefusedWithTheReason) {
 }
 
 TEST_F(LatencyDds, CaseMatrixBaselinesAndSkips) {
-  const auto m = matrix({"udp", "intraprocess"}, {"imu", "nav", "ping:88"}, {"auto", "tadds.latency.datasharing"});
+  const auto m =
+      matrix({"udp", "intraprocess"}, {"imu", "nav", "ping:88"}, {"auto", "tadds.imu", "tadds.latency.datasharing"});
   const auto cases = ddl::build_cases(m, p_, true);
   std::map<std::string, const ddl::CaseSpec*> by;
   for (const auto& c : cases) by[c.info.name] = &c;
   ASSERT_EQ(by.size(), cases.size()) << "case names must be unique";
 
-  const auto& imu = *by.at("udp/ImuSample/tadds.imu");
+  // "auto" is the default IMU profile, without the QoS deadline; tadds.imu (deadline) is also a tadds case.
+  const auto& imu = *by.at("udp/ImuSample/tadds.imu.low_latency");
   EXPECT_EQ(imu.info.role, latency::Role::tadds);
   EXPECT_EQ(imu.info.transport, "UDPv4");
   EXPECT_EQ(imu.info.baseline_udp, "udp-socket/ipc/88B");
-  EXPECT_EQ(imu.info.baseline_dds, "udp/LatencyPing88/tadds.latency.best_effort");  // tadds.imu is best effort
+  EXPECT_EQ(imu.info.baseline_dds, "udp/LatencyPing88/tadds.latency.best_effort");  // the IMU stream is best effort
   EXPECT_TRUE(imu.skip_reason.empty());
-  EXPECT_EQ(imu.info.details["writer_qos"]["deadline_s"], 0.015);
+  EXPECT_EQ(imu.info.details["writer_qos"]["deadline_s"], "infinite");
   EXPECT_EQ(imu.info.details["reader_qos"]["history"]["depth"], 256);
+  const auto& imu_deadline = *by.at("udp/ImuSample/tadds.imu");
+  EXPECT_EQ(imu_deadline.info.role, latency::Role::tadds);
+  EXPECT_EQ(imu_deadline.info.baseline_dds, "udp/LatencyPing88/tadds.latency.best_effort");
+  EXPECT_EQ(imu_deadline.info.details["writer_qos"]["deadline_s"], 0.015);
+  EXPECT_EQ(imu_deadline.info.details["reader_qos"]["deadline_s"], 0.015);
 
   const auto& nav = *by.at("udp/NavSolution/tadds.nav");
   const std::size_t nav_bytes = ddl::serialized_size(ddl::parse_type_spec("nav"));
@@ -136,8 +148,8 @@ TEST_F(LatencyDds, CaseMatrixBaselinesAndSkips) {
   EXPECT_EQ(ds.info.transport, "data-sharing");
   EXPECT_NE(by.at("intraprocess/LatencyPing88/tadds.latency.datasharing")->skip_reason.find("between processes"),
             std::string::npos);
-  EXPECT_EQ(by.at("intraprocess/ImuSample/tadds.imu")->info.transport, "intraprocess");
-  EXPECT_EQ(by.at("intraprocess/ImuSample/tadds.imu")->info.baseline_udp, "udp-socket/inproc/88B");
+  EXPECT_EQ(by.at("intraprocess/ImuSample/tadds.imu.low_latency")->info.transport, "intraprocess");
+  EXPECT_EQ(by.at("intraprocess/ImuSample/tadds.imu.low_latency")->info.baseline_udp, "udp-socket/inproc/88B");
   EXPECT_EQ(cases.back().kind, ddl::CaseKind::udp);  // UDP baselines come last
 
   // Both sides derive the same topics from the same matrix.

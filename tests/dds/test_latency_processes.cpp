@@ -79,9 +79,9 @@ TEST(LatencyTool, ShortRunOfEveryTransport) {
 
   // One case per transport, each measured, and both baselines.
   const std::map<std::string, std::string> expect_transport = {
-      {"udp/ImuSample/tadds.imu", "UDPv4"},
-      {"shm/ImuSample/tadds.imu", "SHM"},
-      {"intraprocess/ImuSample/tadds.imu", "intraprocess"},
+      {"udp/ImuSample/tadds.imu.low_latency", "UDPv4"},
+      {"shm/ImuSample/tadds.imu.low_latency", "SHM"},
+      {"intraprocess/ImuSample/tadds.imu.low_latency", "intraprocess"},
       {"shm/LatencyPing88/tadds.latency.datasharing", "data-sharing"},
       {"udp/LatencyPing88/tadds.latency.datasharing", "data-sharing"},
       {"shm/LatencyPing88/tadds.latency.best_effort", "SHM"},
@@ -110,7 +110,7 @@ TEST(LatencyTool, ShortRunOfEveryTransport) {
   EXPECT_EQ(by["shm/LatencyPing88/tadds.latency.reliable"]["samples"]["lost"], 0);
   EXPECT_EQ(by["shm/LatencyPing88/tadds.latency.datasharing"]["samples"]["lost"], 0);
   // The tadds case is compared with its baselines.
-  const auto& imu = by["shm/ImuSample/tadds.imu"];
+  const auto& imu = by["shm/ImuSample/tadds.imu.low_latency"];
   EXPECT_EQ(imu["role"], "tadds");
   EXPECT_EQ(imu["baseline_dds"], "shm/LatencyPing88/tadds.latency.best_effort");
   EXPECT_TRUE(imu["ratios"]["p50_to_dds"].is_number());

@@ -60,11 +60,11 @@ TEST(QosProfiles, ProjectFileHasEveryProfileTheRolesUse) {
                         std::string("tadds.participant.shm"), std::string("tadds.participant.loopback_udp")})
     EXPECT_TRUE(q.has(dds::ProfileKind::participant, p)) << p;
   for (const auto& p : {n.imu_writer, n.nav_writer, n.alignment_writer, std::string("tadds.imu.reliable.writer"),
-                        std::string("tadds.imu.100hz.writer"), std::string("tadds.imu.low_latency.writer"),
+                        std::string("tadds.imu.100hz.writer"), std::string("tadds.imu.writer"),
                         std::string("tadds.nav.lossless.writer")})
     EXPECT_TRUE(q.has(dds::ProfileKind::data_writer, p)) << p;
   for (const auto& p : {n.imu_reader, n.nav_reader, n.alignment_reader, std::string("tadds.imu.reliable.reader"),
-                        std::string("tadds.imu.100hz.reader"), std::string("tadds.imu.low_latency.reader"),
+                        std::string("tadds.imu.100hz.reader"), std::string("tadds.imu.reader"),
                         std::string("tadds.nav.lossless.reader")})
     EXPECT_TRUE(q.has(dds::ProfileKind::data_reader, p)) << p;
 }
@@ -78,7 +78,9 @@ TEST(QosProfiles, ProfilesCarryTheDocumentedPolicies) {
   EXPECT_EQ(w.history().kind, dds::fdds::KEEP_LAST_HISTORY_QOS);
   EXPECT_EQ(w.deadline().period.seconds, 0);
   EXPECT_EQ(w.deadline().period.nanosec, 15'000'000U);  // 3 periods at 200 Hz
-  // The low-latency variant is the same stream without the deadline (on both ends, so they match).
+  // The default IMU profile is the same stream without the deadline (on both ends, so they match):
+  // the alignment participant keeps the deadline itself.
+  EXPECT_EQ(dds::ProfileNames{}.imu_writer, "tadds.imu.low_latency.writer");
   ASSERT_EQ(p.publisher()->get_datawriter_qos_from_profile("tadds.imu.low_latency.writer", w),
             ReturnCode_t::RETCODE_OK);
   EXPECT_EQ(w.reliability().kind, dds::fdds::BEST_EFFORT_RELIABILITY_QOS);

@@ -26,7 +26,9 @@
 //   - bad samples (NaN, time backwards, duplicate seq, bad dt): rejected by the Aligner, counted
 //     in bad_samples, logged; the filter is unaffected;
 //   - a missed IMU deadline raises HEALTH_DEADLINE_MISSED on that sensor with its next sample (held
-//     for the Aligner's health_hold_s; a stream that ended is not flagged); a missed MINS deadline
+//     for the Aligner's health_hold_s; a stream that ended is not flagged). The deadline is the IMU
+//     reader profile's QoS deadline, or, on a best-effort profile without one (the default,
+//     tadds.imu.low_latency), the node's own: imu_deadline_periods SIMU periods; a missed MINS deadline
 //     on every sensor; the Aligner flags MINS_STALE and
 //     coasts by itself when MINS data stops, and recovers when it comes back;
 //   - incompatible QoS, lost samples, liveliness changes: counted and logged with the topic and
@@ -66,6 +68,15 @@ struct AlignmentNodeConfig {
   std::optional<std::uint32_t> mins_source_id;
   /// Publish AlignmentState (false: callbacks only, e.g. when the application publishes itself).
   bool publish_states = true;
+  /// The node's own deadline on each SIMU stream [SIMU sample periods, the period being the stream's
+  /// dt_s]: no sample of a sensor for this long (steady time) is reported as a missed deadline,
+  /// exactly as the DDS deadline QoS would be (deadline_missed, a log line, HEALTH_DEADLINE_MISSED
+  /// with the sensor's next sample), once per silence. Why not the QoS: Fast DDS 2.9 re-arms its
+  /// deadline timer on its event thread at every write and every reception (+16-25 us one way on
+  /// these machines, docs/performance.md); this costs a clock read per sample. Active only when the
+  /// IMU reader profile is best effort without a deadline of its own: a QoS deadline is reported by
+  /// Fast DDS instead, and a reliable IMU profile is a replay, where a pause is no fault. 0: off.
+  double imu_deadline_periods = 3.0;
   /// MINS history kept to start a sensor that appears late [s of MINS time].
   double nav_history_s = 30.0;
   /// Every new estimate (worker thread; keep it short).
@@ -136,6 +147,7 @@ class AlignmentNode {
     std::uint32_t sensor_id;
     fdds::InstanceHandle_t instance;
     fdds::InstanceHandle_t publication;
+    std::int64_t arrival_ns;  ///< steady clock when taken
   };
   struct DeadlineItem {
     bool imu;  ///< IMU reader (else MINS)
@@ -148,8 +160,11 @@ class AlignmentNode {
     std::unique_ptr<pipeline::Aligner> aligner;
     fdds::InstanceHandle_t instance;
     fdds::InstanceHandle_t publication;
-    std::uint64_t seq_base = 0;     ///< seq published before the current Aligner
-    bool deadline_pending = false;  ///< a deadline was missed; raised with the next sample
+    std::uint64_t seq_base = 0;        ///< seq published before the current Aligner
+    bool deadline_pending = false;     ///< a deadline was missed; raised with the next sample
+    std::int64_t last_arrival_ns = 0;  ///< node deadline: steady time of the last sample taken
+    std::int64_t limit_ns = 0;         ///< node deadline: imu_deadline_periods x the last dt_s (0: none)
+    bool silent = false;               ///< node deadline: missed, not yet followed by a sample
     std::optional<pipeline::AlignmentEstimate> latest;
   };
 
@@ -160,6 +175,7 @@ class AlignmentNode {
   void handle(const ImuItem& m);
   void handle(const DeadlineItem& d);
   void handle(const FinishItem&);
+  void check_node_deadlines(std::int64_t now_ns);
   Sensor* sensor(std::uint32_t id, bool create);
   void new_aligner(std::uint32_t id, Sensor& s);
   void publish(std::uint32_t id, const pipeline::AlignmentEstimate& e);
@@ -180,6 +196,7 @@ class AlignmentNode {
   std::map<std::uint32_t, pipeline::AlignmentEstimate> latest_;
   std::map<std::uint32_t, pipeline::AlignerCounters> aligner_counters_;
   std::atomic<bool> any_sample_{false};
+  std::atomic<bool> node_deadline_{false};  ///< the node supervises the IMU deadline (see config)
 
   // Worker-thread state.
   std::set<std::uint32_t> unknown_logged_;  ///< sensors config_for declined (logged once)
@@ -187,6 +204,7 @@ class AlignmentNode {
   std::deque<core::NavSample> nav_history_;
   std::optional<std::uint32_t> mins_source_;
   bool other_source_logged_ = false;
+  std::int64_t next_deadline_check_ns_ = INT64_MAX;  ///< no later than the earliest node deadline
 
   std::unique_ptr<Writer<tadds::AlignmentState>> state_writer_;
   std::unique_ptr<Reader<tadds::NavSolution>> nav_reader_;

@@ -20,11 +20,14 @@ struct TopicNames {
 };
 
 /// Profile names in qos/tadds_qos.xml. The participant default is loopback-only: nothing leaves
-/// the host unless a network profile (tadds.participant.default / .udp) is chosen.
+/// the host unless a network profile (tadds.participant.default / .udp) is chosen. The IMU default
+/// has no DDS deadline: the alignment participant keeps the deadline itself (3 sample periods,
+/// AlignmentNodeConfig::imu_deadline_periods), because Fast DDS 2.9's deadline timers cost
+/// +16-25 us per sample; tadds.imu.writer / .reader carry the 15 ms QoS deadline.
 struct ProfileNames {
   std::string participant = "tadds.participant.loopback";
-  std::string imu_writer = "tadds.imu.writer";
-  std::string imu_reader = "tadds.imu.reader";
+  std::string imu_writer = "tadds.imu.low_latency.writer";
+  std::string imu_reader = "tadds.imu.low_latency.reader";
   std::string nav_writer = "tadds.nav.writer";
   std::string nav_reader = "tadds.nav.reader";
   std::string alignment_writer = "tadds.alignment.writer";

@@ -59,7 +59,7 @@ std::string TypeSpec::idl_name() const {
 std::string TypeSpec::project_qos_set() const {
   switch (kind) {
     case TypeKind::imu:
-      return "tadds.imu";
+      return "tadds.imu.low_latency";  // the default IMU profile (dds::ProfileNames)
     case TypeKind::nav:
       return "tadds.nav";
     case TypeKind::alignment:
@@ -72,7 +72,9 @@ std::string TypeSpec::project_qos_set() const {
 
 bool TypeSpec::is_project_qos_set(const std::string& set) const {
   if (!is_tadds_type()) return false;
-  const std::string p = project_qos_set();
+  // The family: tadds.imu.low_latency is the IMU default, tadds.imu (deadline) one of its variants.
+  std::string p = project_qos_set();
+  if (kind == TypeKind::imu) p = "tadds.imu";
   return set == p || set.rfind(p + ".", 0) == 0;
 }
 

@@ -58,7 +58,7 @@ struct Matrix {
   std::vector<TransportSpec> transports;
   std::vector<TypeSpec> types;
   /// Profile set names (".writer"/".reader" appended); "auto": the type's own project set
-  /// (tadds.imu, tadds.nav, tadds.alignment; ping: tadds.latency.reliable).
+  /// (tadds.imu.low_latency, tadds.nav, tadds.alignment; ping: tadds.latency.reliable).
   std::vector<std::string> qos_sets{"auto"};
   bool baseline_udp = true;
   bool baseline_dds = true;

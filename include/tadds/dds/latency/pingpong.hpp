@@ -45,10 +45,11 @@ struct TypeSpec {
   std::string idl_name() const;    ///< "tadds::ImuSample"
   bool keyed() const { return kind != TypeKind::ping; }
   bool is_tadds_type() const { return kind != TypeKind::ping; }
-  /// The project's own profile set for this type ("tadds.imu", ...); "" for ping.
+  /// The project's default profile set for this type ("tadds.imu.low_latency", "tadds.nav", ...,
+  /// as dds::ProfileNames); "" for ping.
   std::string project_qos_set() const;
   /// True if `set` is one of the project's profile sets for this type: project_qos_set() or one of
-  /// its variants (`tadds.imu.low_latency`, `tadds.imu.reliable`, ...). Such a case counts as a
+  /// the family's other sets (`tadds.imu`, `tadds.imu.reliable`, ...). Such a case counts as a
   /// tadds topic (role tadds) against the target.
   bool is_project_qos_set(const std::string& set) const;
   bool operator==(const TypeSpec& o) const { return kind == o.kind && ping_bytes == o.ping_bytes; }
