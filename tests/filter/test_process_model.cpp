@@ -16,6 +16,12 @@ using namespace tadds::filter;
 
 namespace {
 
+/// The matrix exponential, dynamic-size: one instantiation of Eigen's Padé code for every layout
+/// (a fixed-size one per N and 2N took most of this file's compile time).
+Eigen::MatrixXd expm(const Eigen::MatrixXd& a) {
+  return a.exp();
+}
+
 /// A true navigation state and the true IMU output at one instant.
 struct Truth {
   Mat3 C_bn;
@@ -202,7 +208,7 @@ void expect_discretisation_matches_expm_and_van_loan(ProcessNoise q, const std::
       const auto F = ProcessModel<L>::jacobian(inputs_of(t), true, q);
       const auto qc = ProcessModel<L>::noise_cov(t.C_bn, q);
       const auto d = ProcessModel<L>::discretise(top, qc, dt, q);
-      const StateCov<L> phi_exact = (F * dt).exp();
+      const StateCov<L> phi_exact = expm(F * dt);
       // Φ's truncation error is in the top rows only (the flexure blocks are exact)
       const double fdt = (top * dt).norm();
       EXPECT_LT((d.phi() - phi_exact).norm(), fdt * fdt * fdt + 1e-13) << dt;
@@ -212,7 +218,7 @@ void expect_discretisation_matches_expm_and_van_loan(ProcessNoise q, const std::
       a.template topLeftCorner<N, N>() = -F;
       a.template topRightCorner<N, N>() = qc;
       a.template bottomRightCorner<N, N>() = F.transpose();
-      const Eigen::Matrix<double, 2 * N, 2 * N> b = (a * dt).exp();
+      const Eigen::MatrixXd b = expm(a * dt);
       const StateCov<L> phi_vl = b.template bottomRightCorner<N, N>().transpose();
       const StateCov<L> qd_vl = phi_vl * b.template topRightCorner<N, N>();
       EXPECT_LT((d.qd - qd_vl).norm(), 1e-3 * qd_vl.norm()) << dt;
@@ -272,7 +278,7 @@ TEST(ProcessModel, DiscretisationMatchesMatrixExponentialAndVanLoan) {
       const auto F = ProcessModel<L>::jacobian(inputs_of(t), true, q);
       const auto qc = ProcessModel<L>::noise_cov(t.C_bn, q);
       const auto d = ProcessModel<L>::discretise(top, qc, dt, q);
-      const StateCov<L> phi_exact = (F * dt).exp();
+      const StateCov<L> phi_exact = expm(F * dt);
       const double fdt = (F * dt).norm();
       EXPECT_LT((d.phi() - phi_exact).norm(), fdt * fdt * fdt) << dt;
       // Van Loan: exp([[-F, Qc], [0, Fᵀ]] dt) = [[., Φ⁻¹ Q_d], [0, Φᵀ]]
@@ -281,7 +287,7 @@ TEST(ProcessModel, DiscretisationMatchesMatrixExponentialAndVanLoan) {
       a.topLeftCorner<N, N>() = -F;
       a.topRightCorner<N, N>() = qc;
       a.bottomRightCorner<N, N>() = F.transpose();
-      const Eigen::Matrix<double, 2 * N, 2 * N> b = (a * dt).exp();
+      const Eigen::MatrixXd b = expm(a * dt);
       const StateCov<L> phi_vl = b.bottomRightCorner<N, N>().transpose();
       const StateCov<L> qd_vl = phi_vl * b.topRightCorner<N, N>();
       EXPECT_LT((d.qd - qd_vl).norm(), 1e-3 * qd_vl.norm()) << dt;

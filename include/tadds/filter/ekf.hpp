@@ -16,7 +16,7 @@
 // exception, never an exit.
 
 #include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
+#include <Eigen/Core>
 #include <cstdint>
 
 #include "tadds/filter/layout.hpp"
@@ -51,6 +51,14 @@ inline core::Mat3 attitude_reset_jacobian(const core::Vec3& phi_hat) {
 enum class UpdateOutcome { kApplied, kForced, kGated, kSingular };
 
 enum class CovarianceStatus { kOk, kRepaired, kReset };
+
+namespace detail {
+/// The repair of check_covariance for a P that is finite but not positive definite (see the
+/// header comment): kRepaired, or kReset with p = fallback. Out of line and dynamic-size: it runs
+/// rarely, and an eigensolver instantiated per layout in every translation unit was a large part
+/// of the filter's compile time.
+CovarianceStatus repair_covariance(Eigen::MatrixXd& p, const Eigen::MatrixXd& fallback);
+}  // namespace detail
 
 template <class L>
 class Ekf {
@@ -150,33 +158,11 @@ class Ekf {
       p_ = fallback;
       return CovarianceStatus::kReset;
     }
-    const Eigen::LLT<Cov> llt(p_);
-    if (llt.info() == Eigen::Success) return CovarianceStatus::kOk;
-    // Repair in correlation space (the states span ~10 orders of magnitude): a non-positive
-    // variance takes the fallback's; correlation eigenvalues are clamped to kMinCorrEig.
-    constexpr double kMinCorrEig = 1e-9;
-    Vec sd;
-    for (int i = 0; i < L::kN; ++i) {
-      const double v = p_(i, i) > 0.0 ? p_(i, i) : fallback(i, i);
-      sd(i) = std::sqrt(v);
-    }
-    const Vec inv = sd.cwiseInverse();
-    Cov corr = inv.asDiagonal() * p_ * inv.asDiagonal();
-    corr.diagonal().setOnes();
-    const Eigen::SelfAdjointEigenSolver<Cov> es(corr);
-    if (es.info() != Eigen::Success) {
-      p_ = fallback;
-      return CovarianceStatus::kReset;
-    }
-    const Vec ev = es.eigenvalues().cwiseMax(kMinCorrEig);
-    corr = es.eigenvectors() * ev.asDiagonal() * es.eigenvectors().transpose();
-    p_ = sd.asDiagonal() * corr * sd.asDiagonal();
-    p_ = (0.5 * (p_ + p_.transpose())).eval();
-    if (Eigen::LLT<Cov>(p_).info() != Eigen::Success) {
-      p_ = fallback;
-      return CovarianceStatus::kReset;
-    }
-    return CovarianceStatus::kRepaired;
+    if (Eigen::LLT<Cov>(p_).info() == Eigen::Success) return CovarianceStatus::kOk;
+    Eigen::MatrixXd p = p_;
+    const CovarianceStatus status = detail::repair_covariance(p, fallback);
+    p_ = p;
+    return status;
   }
 
  private:
