@@ -52,6 +52,8 @@ struct PingOptions {
   double duration_s = 0.0;
   std::uint64_t warmup = 50;
   std::uint32_t rounds = 1;
+  std::string order = "shuffled";
+  std::uint64_t order_seed = 1;
   double reply_timeout_ms = 1000.0;
   double discovery_timeout_ms = 10000.0;
   double spin_us = 100.0;
@@ -111,6 +113,13 @@ void add_ping_options(CLI::App& sub, PingOptions& o) {
   sub.add_option("--rounds", o.rounds, "interleave the cases in this many rounds (fairer on a noisy machine)")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
+  sub.add_option("--order", o.order,
+                 "case order within a round: shuffled (anew each round, so no case always runs first or after "
+                 "the same one) or fixed (matrix order)")
+      ->check(CLI::IsMember({"shuffled", "fixed"}))
+      ->capture_default_str();
+  sub.add_option("--order-seed", o.order_seed, "seed of the shuffled order (recorded in summary.json)")
+      ->capture_default_str();
   sub.add_option("--reply-timeout-ms", o.reply_timeout_ms, "flat mode: wait per ping; both: final wait for replies")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
@@ -154,6 +163,8 @@ ddl::PingSettings make_ping_settings(const PingOptions& o) {
   p.mode = o.mode == "flat" ? lat::Mode::flat_out : lat::Mode::fixed_rate;
   p.rate_hz = o.rate_hz;
   s.rounds = o.rounds;
+  s.shuffle_rounds = o.order == "shuffled";
+  s.order_seed = o.order_seed;
   if (o.duration_s > 0.0) {
     p.samples = 0;
     p.duration_ns = static_cast<std::int64_t>(std::llround(o.duration_s * 1e9 / o.rounds));

@@ -124,6 +124,7 @@ TEST(LatencyTool, ShortRunOfEveryTransport) {
   // The environment and every QoS value are recorded.
   const auto& env = j["environment"];
   EXPECT_EQ(env["fastdds_version"], "2.9.1");
+  EXPECT_EQ(j["settings"]["case_order"], "shuffled anew each round (seed 1)");
   EXPECT_FALSE(env["kernel"].get<std::string>().empty());
   EXPECT_FALSE(env["cpu_model"].get<std::string>().empty());
   EXPECT_EQ(imu["details"]["writer_qos"]["reliability"]["kind"], "BEST_EFFORT");

@@ -3,8 +3,10 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
+#include <algorithm>
 #include <map>
 #include <ostream>
+#include <random>
 #include <set>
 #include <thread>
 
@@ -207,6 +209,8 @@ nlohmann::json plan_json(const PingSettings& s) {
       {"rate", p.mode == lat::Mode::fixed_rate ? fmt::format("{} Hz", p.rate_hz) : std::string("flat out")},
       {"rate_hz", p.mode == lat::Mode::fixed_rate ? nlohmann::json(p.rate_hz) : nlohmann::json(nullptr)},
       {"rounds", s.rounds},
+      {"case_order", s.shuffle_rounds ? fmt::format("shuffled anew each round (seed {})", s.order_seed)
+                                      : std::string("matrix order every round")},
       {"samples_per_round", p.samples},
       {"duration_per_round_s", p.duration_ns * 1e-9},
       {"warmup_per_round", p.warmup},
@@ -318,9 +322,16 @@ PingRun run_ping(const Matrix& m, const PingSettings& s, const std::atomic<bool>
     }
   }
 
-  // Rounds: every case in turn, so slow drifts of the machine hit all cases alike.
+  // Rounds: every case in turn, so slow drifts of the machine hit all cases alike; in a new order
+  // each round, so that no case sits in the same place (first, or after the same neighbour).
+  std::vector<std::size_t> order(specs.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
   for (std::uint32_t r = 0; r < s.rounds; ++r) {
-    for (std::size_t k = 0; k < specs.size(); ++k) {
+    if (s.shuffle_rounds) {
+      std::mt19937_64 rng(s.order_seed * 1000003u + r);
+      std::shuffle(order.begin(), order.end(), rng);
+    }
+    for (const std::size_t k : order) {
       auto& res = run.results[k];
       if (!live[k].channel || res.status != "ok") continue;
       if (cancel != nullptr && cancel->load()) break;

@@ -93,6 +93,11 @@ struct PingSettings {
   bool same_host = true;                         ///< the pong runs on this host
   Handoff ipc_echo_handoff = Handoff::listener;  ///< what the pong side uses (for the report)
   bool verbose = true;                           ///< progress lines on `log`
+  /// Order of the cases within a round: shuffled anew each round (seeded by order_seed and the
+  /// round), so that no case always runs right after another one (e.g. the one whose deadline
+  /// timers keep firing once it is idle) or always first; false: matrix order every round.
+  bool shuffle_rounds = true;
+  std::uint64_t order_seed = 1;
 };
 
 struct PingRun {
