@@ -10,8 +10,9 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/install-deps.sh"
 jobs=$(nproc)
 if [[ "${1:-}" == "--sanitize" ]]; then
-  # The math library (DDS off) and the CLI's offline commands its tests run; not the study,
-  # latency-tool or CLI-suite targets (they run in the full suite): keeps CI within its budget.
+  # The math library (DDS off): not the study, latency-tool, CLI-suite or CLI-driven tests (labels
+  # *-cli: they need the tadds executable, whose ASan build costs ~270 s of compile for glue code
+  # the library tests already cover; they all run in the full suite): keeps CI within its budget.
   dir=$root/build-asan
   gen=()
   command -v ninja >/dev/null 2>&1 && [[ ! -f "$dir/CMakeCache.txt" ]] && gen=(-G Ninja)
@@ -19,8 +20,8 @@ if [[ "${1:-}" == "--sanitize" ]]; then
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DTADDS_SANITIZE=address,undefined -DTADDS_WITH_DDS=OFF \
     -DTADDS_BUILD_BENCHMARKS=OFF
   labels='^(core|sim|denoise|filter|pipeline|io)$'
-  targets=(tadds $(grep -ho 'tadds_add_test(NAME [a-z_0-9]*' "$root"/tests/{core,sim,denoise,filter,pipeline,io}/CMakeLists.txt |
-    awk '{print $2}'))
+  targets=($(grep -h 'tadds_add_test(NAME [a-z_0-9]*' "$root"/tests/{core,sim,denoise,filter,pipeline,io}/CMakeLists.txt |
+    grep -v 'LABELS [a-z]*-cli' | grep -o 'tadds_add_test(NAME [a-z_0-9]*' | awk '{print $2}'))
   cmake --build "$dir" -j "$jobs" --target "${targets[@]}"
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   cd "$dir"

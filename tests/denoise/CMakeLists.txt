@@ -20,5 +20,5 @@ tadds_add_test(NAME test_denoise_dwt SOURCES test_dwt.cpp LIBS tadds_core LABELS
 tadds_add_test(NAME test_denoise_cascade SOURCES test_cascade.cpp LIBS tadds_core LABELS denoise)
 tadds_add_test(NAME test_denoise_simu_bands SOURCES test_simu_bands.cpp LIBS tadds_core LABELS denoise)
 tadds_add_test(NAME test_denoise_alloc SOURCES test_alloc.cpp LIBS tadds_core LABELS denoise)
-tadds_add_test(NAME test_denoise_cli SOURCES test_cli.cpp LIBS tadds_core LABELS denoise)
+tadds_add_test(NAME test_denoise_cli SOURCES test_cli.cpp LIBS tadds_core LABELS denoise-cli)
 add_dependencies(test_denoise_cli tadds)
