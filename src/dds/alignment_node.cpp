@@ -2,11 +2,20 @@
 
 #include <fmt/format.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <set>
+#include <thread>
+#include <variant>
 
 #include "tadds/core/error.hpp"
 #include "tadds/dds/convert.hpp"
+#include "tadds/dds/participant.hpp"
 
 namespace tadds::dds {
 namespace {
@@ -16,27 +25,110 @@ std::int64_t steady_ns() {
 }
 }  // namespace
 
+struct AlignmentNode::Impl {
+  struct NavItem {
+    core::NavSample s;
+    std::uint32_t source_id;
+  };
+  struct ImuItem {
+    core::ImuIncrement s;
+    std::uint32_t sensor_id;
+    fdds::InstanceHandle_t instance;
+    fdds::InstanceHandle_t publication;
+    std::int64_t arrival_ns;  ///< steady clock when taken
+  };
+  struct DeadlineItem {
+    bool imu;  ///< IMU reader (else MINS)
+    fdds::InstanceHandle_t instance;
+  };
+  struct FinishItem {};
+  using Item = std::variant<NavItem, ImuItem, DeadlineItem, FinishItem>;
+
+  struct Sensor {
+    std::unique_ptr<pipeline::Aligner> aligner;
+    fdds::InstanceHandle_t instance;
+    fdds::InstanceHandle_t publication;
+    std::uint64_t seq_base = 0;        ///< seq published before the current Aligner
+    bool deadline_pending = false;     ///< a deadline was missed; raised with the next sample
+    std::int64_t last_arrival_ns = 0;  ///< node deadline: steady time of the last sample taken
+    std::int64_t limit_ns = 0;         ///< node deadline: imu_deadline_periods x the last dt_s (0: none)
+    bool silent = false;               ///< node deadline: missed, not yet followed by a sample
+    std::optional<pipeline::AlignmentEstimate> latest;
+  };
+
+  explicit Impl(AlignmentNodeConfig cfg) : cfg_(std::move(cfg)) {}
+  ~Impl();
+
+  void start();
+  void enqueue(Item item);
+  void worker();
+  bool wait_idle(std::chrono::milliseconds timeout);
+  void handle(const NavItem& n);
+  void handle(const ImuItem& m);
+  void handle(const DeadlineItem& d);
+  void handle(const FinishItem&);
+  void check_node_deadlines(std::int64_t now_ns);
+  Sensor* sensor(std::uint32_t id, bool create);
+  void new_aligner(std::uint32_t id, Sensor& s);
+  void publish(std::uint32_t id, const pipeline::AlignmentEstimate& e);
+  void on_event(const EndpointEvent& e, bool imu);
+  void log(pipeline::LogLevel level, const std::string& msg) const;
+
+  AlignmentNodeConfig cfg_;
+  std::unique_ptr<Participant> owned_participant_;
+  Participant* participant_ = nullptr;
+
+  mutable std::mutex mutex_;  // queue, counters, latest estimates
+  std::condition_variable cv_;
+  std::condition_variable idle_cv_;
+  std::deque<Item> queue_;
+  bool busy_ = false;
+  bool stop_ = false;
+  AlignmentNodeCounters counters_;
+  std::map<std::uint32_t, pipeline::AlignmentEstimate> latest_;
+  std::map<std::uint32_t, pipeline::AlignerCounters> aligner_counters_;
+  std::atomic<bool> any_sample_{false};
+  std::atomic<bool> node_deadline_{false};  ///< the node supervises the IMU deadline (see config)
+
+  // Worker-thread state.
+  std::set<std::uint32_t> unknown_logged_;  ///< sensors config_for declined (logged once)
+  std::map<std::uint32_t, Sensor> sensors_;
+  std::deque<core::NavSample> nav_history_;
+  std::optional<std::uint32_t> mins_source_;
+  bool other_source_logged_ = false;
+  std::int64_t next_deadline_check_ns_ = INT64_MAX;  ///< no later than the earliest node deadline
+
+  std::unique_ptr<Writer<tadds::AlignmentState>> state_writer_;
+  std::unique_ptr<Reader<tadds::NavSolution>> nav_reader_;
+  std::unique_ptr<Reader<tadds::ImuSample>> imu_reader_;
+  std::thread worker_;
+};
+
 AlignmentNode::AlignmentNode(Participant& participant, AlignmentNodeConfig cfg)
-    : cfg_(std::move(cfg)), participant_(&participant) {
-  start();
+    : impl_(std::make_unique<Impl>(std::move(cfg))) {
+  impl_->participant_ = &participant;
+  impl_->start();
 }
 
 AlignmentNode::AlignmentNode(fdds::DomainParticipant* application_participant, QosProfiles profiles,
                              AlignmentNodeConfig cfg)
-    : cfg_(std::move(cfg)),
-      owned_participant_(std::make_unique<Participant>(application_participant, std::move(profiles))) {
-  participant_ = owned_participant_.get();
-  start();
+    : impl_(std::make_unique<Impl>(std::move(cfg))) {
+  impl_->owned_participant_ = std::make_unique<Participant>(application_participant, std::move(profiles));
+  impl_->participant_ = impl_->owned_participant_.get();
+  impl_->start();
 }
 
 AlignmentNode::AlignmentNode(QosProfiles profiles, int domain_id, AlignmentNodeConfig cfg)
-    : cfg_(std::move(cfg)),
-      owned_participant_(std::make_unique<Participant>(std::move(profiles), cfg_.profiles.participant, domain_id)) {
-  participant_ = owned_participant_.get();
-  start();
+    : impl_(std::make_unique<Impl>(std::move(cfg))) {
+  impl_->owned_participant_ =
+      std::make_unique<Participant>(std::move(profiles), impl_->cfg_.profiles.participant, domain_id);
+  impl_->participant_ = impl_->owned_participant_.get();
+  impl_->start();
 }
 
-void AlignmentNode::start() {
+AlignmentNode::~AlignmentNode() = default;
+
+void AlignmentNode::Impl::start() {
   if (!cfg_.config_for) throw Error("AlignmentNode: config_for is not set (the Aligner configuration per sensor_id)");
   if (!(cfg_.nav_history_s >= 0.0)) throw Error("AlignmentNode: nav_history_s must be >= 0");
   if (!(cfg_.imu_deadline_periods >= 0.0) || !std::isfinite(cfg_.imu_deadline_periods))
@@ -81,7 +173,7 @@ void AlignmentNode::start() {
   }
 }
 
-AlignmentNode::~AlignmentNode() {
+AlignmentNode::Impl::~Impl() {
   // Readers first: no new samples; then the worker drains what is queued; then the writer.
   imu_reader_.reset();
   nav_reader_.reset();
@@ -95,7 +187,7 @@ AlignmentNode::~AlignmentNode() {
   owned_participant_.reset();
 }
 
-void AlignmentNode::enqueue(Item item) {
+void AlignmentNode::Impl::enqueue(Item item) {
   {
     std::lock_guard<std::mutex> lk(mutex_);
     if (std::holds_alternative<ImuItem>(item)) ++counters_.imu_received;
@@ -106,7 +198,7 @@ void AlignmentNode::enqueue(Item item) {
   cv_.notify_one();
 }
 
-void AlignmentNode::worker() {
+void AlignmentNode::Impl::worker() {
   std::unique_lock<std::mutex> lk(mutex_);
   const auto ready = [&] { return stop_ || !queue_.empty(); };
   for (;;) {
@@ -137,21 +229,25 @@ void AlignmentNode::worker() {
   }
 }
 
-bool AlignmentNode::wait_idle(std::chrono::milliseconds timeout) {
+bool AlignmentNode::Impl::wait_idle(std::chrono::milliseconds timeout) {
   std::unique_lock<std::mutex> lk(mutex_);
   return idle_cv_.wait_for(lk, timeout, [&] { return queue_.empty() && !busy_; });
 }
 
-void AlignmentNode::finish() {
-  enqueue(FinishItem{});
-  wait_idle(std::chrono::hours(24));
+bool AlignmentNode::wait_idle(std::chrono::milliseconds timeout) {
+  return impl_->wait_idle(timeout);
 }
 
-void AlignmentNode::log(pipeline::LogLevel level, const std::string& msg) const {
+void AlignmentNode::finish() {
+  impl_->enqueue(Impl::FinishItem{});
+  impl_->wait_idle(std::chrono::hours(24));
+}
+
+void AlignmentNode::Impl::log(pipeline::LogLevel level, const std::string& msg) const {
   if (cfg_.on_log) cfg_.on_log(level, msg);
 }
 
-void AlignmentNode::on_event(const EndpointEvent& e, bool imu) {
+void AlignmentNode::Impl::on_event(const EndpointEvent& e, bool imu) {
   using K = EndpointEvent::Kind;
   pipeline::LogLevel level = pipeline::LogLevel::kInfo;
   {
@@ -186,7 +282,7 @@ void AlignmentNode::on_event(const EndpointEvent& e, bool imu) {
   if (e.kind == K::deadline_missed) enqueue(DeadlineItem{imu, e.instance});
 }
 
-AlignmentNode::Sensor* AlignmentNode::sensor(std::uint32_t id, bool create) {
+AlignmentNode::Impl::Sensor* AlignmentNode::Impl::sensor(std::uint32_t id, bool create) {
   auto it = sensors_.find(id);
   if (it != sensors_.end()) return &it->second;
   if (!create) return nullptr;
@@ -196,7 +292,7 @@ AlignmentNode::Sensor* AlignmentNode::sensor(std::uint32_t id, bool create) {
   return &sensors_.emplace(id, std::move(s)).first->second;
 }
 
-void AlignmentNode::new_aligner(std::uint32_t id, Sensor& s) {
+void AlignmentNode::Impl::new_aligner(std::uint32_t id, Sensor& s) {
   std::optional<pipeline::AlignerConfig> c;
   try {
     c = cfg_.config_for(id);
@@ -223,7 +319,7 @@ void AlignmentNode::new_aligner(std::uint32_t id, Sensor& s) {
                   nav_history_.size()));
 }
 
-void AlignmentNode::handle(const NavItem& n) {
+void AlignmentNode::Impl::handle(const NavItem& n) {
   if (!mins_source_) {
     mins_source_ = cfg_.mins_source_id ? *cfg_.mins_source_id : n.source_id;
     log(pipeline::LogLevel::kInfo,
@@ -258,7 +354,7 @@ void AlignmentNode::handle(const NavItem& n) {
   for (auto& [id, s] : sensors_) aligner_counters_[id] = s.aligner->counters();
 }
 
-void AlignmentNode::handle(const ImuItem& m) {
+void AlignmentNode::Impl::handle(const ImuItem& m) {
   // A sensor found unknown once stays unknown: config_for is not asked again for every sample.
   Sensor* s = unknown_logged_.count(m.sensor_id) ? nullptr : sensor(m.sensor_id, true);
   if (s == nullptr) {
@@ -307,7 +403,7 @@ void AlignmentNode::handle(const ImuItem& m) {
   aligner_counters_[m.sensor_id] = s->aligner->counters();
 }
 
-void AlignmentNode::handle(const DeadlineItem& d) {
+void AlignmentNode::Impl::handle(const DeadlineItem& d) {
   // Raised with the sensor's next sample: estimates advance with SIMU samples only, and a stream
   // that simply ended (its last sample is always followed by a missed deadline) is not degraded.
   for (auto& [id, s] : sensors_) {
@@ -315,7 +411,7 @@ void AlignmentNode::handle(const DeadlineItem& d) {
   }
 }
 
-void AlignmentNode::check_node_deadlines(std::int64_t now_ns) {
+void AlignmentNode::Impl::check_node_deadlines(std::int64_t now_ns) {
   // Like a reader's requested deadline, per sensor (instance), but reported once per silence.
   std::int64_t next = INT64_MAX;
   std::vector<std::pair<std::uint32_t, std::int64_t>> missed;  // sensor, silence [ns]
@@ -344,13 +440,13 @@ void AlignmentNode::check_node_deadlines(std::int64_t now_ns) {
   }
 }
 
-void AlignmentNode::handle(const FinishItem&) {
+void AlignmentNode::Impl::handle(const FinishItem&) {
   for (auto& [id, s] : sensors_) s.aligner->finish();
   std::lock_guard<std::mutex> lk(mutex_);
   for (auto& [id, s] : sensors_) aligner_counters_[id] = s.aligner->counters();
 }
 
-void AlignmentNode::publish(std::uint32_t id, const pipeline::AlignmentEstimate& e_in) {
+void AlignmentNode::Impl::publish(std::uint32_t id, const pipeline::AlignmentEstimate& e_in) {
   pipeline::AlignmentEstimate e = e_in;
   auto it = sensors_.find(id);
   if (it != sensors_.end()) {
@@ -369,43 +465,46 @@ void AlignmentNode::publish(std::uint32_t id, const pipeline::AlignmentEstimate&
 }
 
 bool AlignmentNode::wait_for_acknowledgments(std::chrono::milliseconds timeout) {
-  return !state_writer_ || state_writer_->wait_for_acknowledgments(timeout);
+  return !impl_->state_writer_ || impl_->state_writer_->wait_for_acknowledgments(timeout);
 }
 
 std::vector<std::uint32_t> AlignmentNode::sensors() const {
-  std::lock_guard<std::mutex> lk(mutex_);
+  std::lock_guard<std::mutex> lk(impl_->mutex_);
   std::vector<std::uint32_t> ids;
-  for (const auto& [id, c] : aligner_counters_) ids.push_back(id);
+  for (const auto& [id, c] : impl_->aligner_counters_) ids.push_back(id);
   return ids;
 }
 
 std::optional<pipeline::AlignmentEstimate> AlignmentNode::latest(std::uint32_t sensor_id) const {
-  std::lock_guard<std::mutex> lk(mutex_);
-  auto it = latest_.find(sensor_id);
-  if (it == latest_.end()) return std::nullopt;
+  std::lock_guard<std::mutex> lk(impl_->mutex_);
+  auto it = impl_->latest_.find(sensor_id);
+  if (it == impl_->latest_.end()) return std::nullopt;
   return it->second;
 }
 
 std::optional<pipeline::AlignerCounters> AlignmentNode::aligner_counters(std::uint32_t sensor_id) const {
-  std::lock_guard<std::mutex> lk(mutex_);
-  auto it = aligner_counters_.find(sensor_id);
-  if (it == aligner_counters_.end()) return std::nullopt;
+  std::lock_guard<std::mutex> lk(impl_->mutex_);
+  auto it = impl_->aligner_counters_.find(sensor_id);
+  if (it == impl_->aligner_counters_.end()) return std::nullopt;
   return it->second;
 }
 
 AlignmentNodeCounters AlignmentNode::counters() const {
-  std::lock_guard<std::mutex> lk(mutex_);
-  return counters_;
+  std::lock_guard<std::mutex> lk(impl_->mutex_);
+  return impl_->counters_;
 }
 
 std::int32_t AlignmentNode::imu_writers() const {
-  return imu_reader_ ? imu_reader_->matched() : 0;
+  return impl_->imu_reader_ ? impl_->imu_reader_->matched() : 0;
 }
 std::int32_t AlignmentNode::nav_writers() const {
-  return nav_reader_ ? nav_reader_->matched() : 0;
+  return impl_->nav_reader_ ? impl_->nav_reader_->matched() : 0;
+}
+Participant& AlignmentNode::participant() {
+  return *impl_->participant_;
 }
 bool AlignmentNode::publishers_gone() const {
-  return any_sample_ && imu_writers() == 0 && nav_writers() == 0;
+  return impl_->any_sample_ && imu_writers() == 0 && nav_writers() == 0;
 }
 
 }  // namespace tadds::dds

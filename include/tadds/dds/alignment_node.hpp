@@ -36,25 +36,21 @@
 // MINS: the node follows one NavSolution source_id (cfg.mins_source_id, or the first one seen);
 // other sources are counted and ignored.
 
-#include <atomic>
-#include <condition_variable>
+#include <chrono>
 #include <cstdint>
-#include <deque>
 #include <functional>
-#include <map>
 #include <memory>
-#include <mutex>
 #include <optional>
-#include <set>
 #include <string>
-#include <thread>
-#include <variant>
 #include <vector>
 
-#include "tadds/dds/participant.hpp"
 #include "tadds/dds/qos.hpp"
 #include "tadds/dds/topics.hpp"
 #include "tadds/pipeline/aligner.hpp"
+
+namespace eprosima::fastdds::dds {
+class DomainParticipant;
+}
 
 namespace tadds::dds {
 
@@ -102,12 +98,15 @@ struct AlignmentNodeCounters {
   std::size_t queue_high_water = 0;      ///< most samples ever waiting for the worker
 };
 
+class Participant;
+
 class AlignmentNode {
  public:
   /// On a tadds Participant (which may wrap the application's DomainParticipant).
   AlignmentNode(Participant& participant, AlignmentNodeConfig cfg);
   /// On the application's own DomainParticipant (it stays the application's).
-  AlignmentNode(fdds::DomainParticipant* application_participant, QosProfiles profiles, AlignmentNodeConfig cfg);
+  AlignmentNode(eprosima::fastdds::dds::DomainParticipant* application_participant, QosProfiles profiles,
+                AlignmentNodeConfig cfg);
   /// Creates its own participant (profile cfg.profiles.participant) on `domain_id`.
   AlignmentNode(QosProfiles profiles, int domain_id, AlignmentNodeConfig cfg);
   /// Stops the worker (queued samples are processed first) and deletes the node's entities.
@@ -135,81 +134,11 @@ class AlignmentNode {
   /// True once samples have arrived and every IMU and NavSolution writer has gone again (the
   /// publishers finished); the CLI's --exit-when-done uses it.
   bool publishers_gone() const;
-  Participant& participant() { return *participant_; }
+  Participant& participant();
 
  private:
-  struct NavItem {
-    core::NavSample s;
-    std::uint32_t source_id;
-  };
-  struct ImuItem {
-    core::ImuIncrement s;
-    std::uint32_t sensor_id;
-    fdds::InstanceHandle_t instance;
-    fdds::InstanceHandle_t publication;
-    std::int64_t arrival_ns;  ///< steady clock when taken
-  };
-  struct DeadlineItem {
-    bool imu;  ///< IMU reader (else MINS)
-    fdds::InstanceHandle_t instance;
-  };
-  struct FinishItem {};
-  using Item = std::variant<NavItem, ImuItem, DeadlineItem, FinishItem>;
-
-  struct Sensor {
-    std::unique_ptr<pipeline::Aligner> aligner;
-    fdds::InstanceHandle_t instance;
-    fdds::InstanceHandle_t publication;
-    std::uint64_t seq_base = 0;        ///< seq published before the current Aligner
-    bool deadline_pending = false;     ///< a deadline was missed; raised with the next sample
-    std::int64_t last_arrival_ns = 0;  ///< node deadline: steady time of the last sample taken
-    std::int64_t limit_ns = 0;         ///< node deadline: imu_deadline_periods x the last dt_s (0: none)
-    bool silent = false;               ///< node deadline: missed, not yet followed by a sample
-    std::optional<pipeline::AlignmentEstimate> latest;
-  };
-
-  void start();
-  void enqueue(Item item);
-  void worker();
-  void handle(const NavItem& n);
-  void handle(const ImuItem& m);
-  void handle(const DeadlineItem& d);
-  void handle(const FinishItem&);
-  void check_node_deadlines(std::int64_t now_ns);
-  Sensor* sensor(std::uint32_t id, bool create);
-  void new_aligner(std::uint32_t id, Sensor& s);
-  void publish(std::uint32_t id, const pipeline::AlignmentEstimate& e);
-  void on_event(const EndpointEvent& e, bool imu);
-  void log(pipeline::LogLevel level, const std::string& msg) const;
-
-  AlignmentNodeConfig cfg_;
-  std::unique_ptr<Participant> owned_participant_;
-  Participant* participant_ = nullptr;
-
-  mutable std::mutex mutex_;  // queue, counters, latest estimates
-  std::condition_variable cv_;
-  std::condition_variable idle_cv_;
-  std::deque<Item> queue_;
-  bool busy_ = false;
-  bool stop_ = false;
-  AlignmentNodeCounters counters_;
-  std::map<std::uint32_t, pipeline::AlignmentEstimate> latest_;
-  std::map<std::uint32_t, pipeline::AlignerCounters> aligner_counters_;
-  std::atomic<bool> any_sample_{false};
-  std::atomic<bool> node_deadline_{false};  ///< the node supervises the IMU deadline (see config)
-
-  // Worker-thread state.
-  std::set<std::uint32_t> unknown_logged_;  ///< sensors config_for declined (logged once)
-  std::map<std::uint32_t, Sensor> sensors_;
-  std::deque<core::NavSample> nav_history_;
-  std::optional<std::uint32_t> mins_source_;
-  bool other_source_logged_ = false;
-  std::int64_t next_deadline_check_ns_ = INT64_MAX;  ///< no later than the earliest node deadline
-
-  std::unique_ptr<Writer<tadds::AlignmentState>> state_writer_;
-  std::unique_ptr<Reader<tadds::NavSolution>> nav_reader_;
-  std::unique_ptr<Reader<tadds::ImuSample>> imu_reader_;
-  std::thread worker_;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace tadds::dds
