@@ -5,13 +5,13 @@
 
 #include <random>
 
+#include "tadds/config/tuning.hpp"
 #include "tadds/filter/ekf.hpp"
 #include "tadds/filter/measurements.hpp"
 #include "tadds/filter/process_model.hpp"
 #include "tadds/pipeline/aligner.hpp"
 #include "tadds/sim/simulate.hpp"
 #include "tadds/study/montecarlo.hpp"
-#include "tadds/study/tuning.hpp"
 
 using namespace tadds;
 
@@ -130,8 +130,12 @@ const sim::SimResult& default_flight() {
 
 void BM_AlignerOffline(benchmark::State& state) {
   const sim::SimResult& r = default_flight();
+  // The paper's three variants at the paper's rates (velocity 1 Hz, attitude 20 Hz, every sample).
   const auto variant = static_cast<filter::Variant>(state.range(0));
-  const pipeline::AlignerConfig cfg = study::aligner_config_for(r.scenario, 0, variant);
+  config::StationSpec st = r.scenario.installation.stations[0];
+  st.filter.model = variant == filter::Variant::kV ? "v" : variant == filter::Variant::kVAtt ? "vatt" : "vatt-wavelet";
+  study::paper_rates(st.filter);
+  const pipeline::AlignerConfig cfg = config::aligner_config(st, r.scenario.installation.mins);
   const auto& nav = r.mins;
   const auto& imu = r.simu[0].imu;
   std::size_t estimates = 0;
@@ -152,10 +156,11 @@ BENCHMARK(BM_AlignerOffline)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMilliseco
 // the argument is the covariance propagation step in ms (0: every SIMU sample).
 void BM_AlignerOfflineWing(benchmark::State& state) {
   const sim::SimResult& r = default_flight();
-  pipeline::AlignerConfig cfg =
-      study::aligner_config_for(r.scenario, 0, filter::Variant::kVAtt, pipeline::StateModel::kVAtt30);
-  cfg.vel_update_hz = 5.0;
-  cfg.propagation_step_s = 1e-3 * static_cast<double>(state.range(0));
+  config::StationSpec st = r.scenario.installation.stations[0];
+  st.filter.model = "vatt30";
+  st.filter.vel_rate_hz = 5.0;
+  st.filter.propagation_step_s = 1e-3 * static_cast<double>(state.range(0));
+  const pipeline::AlignerConfig cfg = config::aligner_config(st, r.scenario.installation.mins);
   const auto& imu = r.simu[0].imu;
   for (auto _ : state) {
     pipeline::Aligner a(cfg);

@@ -3,9 +3,9 @@
 //   cmake --build build-bench --target bench_nav && build-bench/bench/bench_nav
 #include <benchmark/benchmark.h>
 
+#include "tadds/core/markov.hpp"
 #include "tadds/core/mechanization.hpp"
 #include "tadds/core/rotations.hpp"
-#include "tadds/sim/markov.hpp"
 #include "tadds/sim/random.hpp"
 #include "tadds/sim/scenario.hpp"
 #include "tadds/sim/simulate.hpp"
@@ -100,13 +100,13 @@ BENCHMARK(BM_SimulateDefault)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisec
 
 void BM_SimulateTwoStations(benchmark::State& state) {
   sim::Scenario sc = sim::default_scenario();
-  sim::SimuSpec b = sim::default_simu();
+  config::StationSpec b = config::default_station();
   b.sensor_id = 2;
   b.rate_hz = 100.0;
-  b.lever_arm_m = core::Vec3(-3.0, -7.5, 0.3);
+  b.lever_arm_a_m = core::Vec3(-3.0, -7.5, 0.3);
   b.vibration.angular.resize(1);
   b.vibration.linear.resize(1);
-  sc.simu.push_back(b);
+  sim::add_station(sc, b, {});
   sim::SimResult r;
   std::uint64_t seed = 1;
   for (auto _ : state) {

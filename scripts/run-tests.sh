@@ -19,8 +19,8 @@ if [[ "${1:-}" == "--sanitize" ]]; then
   cmake -S "$root" -B "$dir" "${gen[@]}" -DTADDS_WARNINGS_AS_ERRORS=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DTADDS_SANITIZE=address,undefined -DTADDS_WITH_DDS=OFF \
     -DTADDS_BUILD_BENCHMARKS=OFF
-  labels='^(core|sim|denoise|filter|pipeline|io)$'
-  targets=($(grep -h 'tadds_add_test(NAME [a-z_0-9]*' "$root"/tests/{core,sim,denoise,filter,pipeline,io}/CMakeLists.txt |
+  labels='^(core|sim|denoise|filter|pipeline|io|config)$'
+  targets=($(grep -h 'tadds_add_test(NAME [a-z_0-9]*' "$root"/tests/{core,sim,denoise,filter,pipeline,io,config}/CMakeLists.txt |
     grep -v 'LABELS [a-z]*-cli' | grep -o 'tadds_add_test(NAME [a-z_0-9]*' | awk '{print $2}'))
   cmake --build "$dir" -j "$jobs" --target "${targets[@]}"
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1

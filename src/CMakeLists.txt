@@ -16,6 +16,7 @@ add_subdirectory(sim)
 add_subdirectory(denoise)
 add_subdirectory(filter)
 add_subdirectory(pipeline)
+add_subdirectory(config)
 add_subdirectory(study)
 add_subdirectory(io)
 

@@ -48,7 +48,8 @@ std::string health_names(std::uint32_t h) {
       {tadds::HEALTH_COVARIANCE_FAULT, "COVARIANCE_FAULT"},
       {tadds::HEALTH_INNOVATION_GATED, "INNOVATION_GATED"},
       {tadds::HEALTH_DEADLINE_MISSED, "DEADLINE_MISSED"},
-      {tadds::HEALTH_BAD_INPUT, "BAD_INPUT"}};
+      {tadds::HEALTH_BAD_INPUT, "BAD_INPUT"},
+      {tadds::HEALTH_WARM_START, "WARM_START"}};
   std::string out;
   std::uint32_t known = 0;
   for (const auto& [bit, name] : kBits) {
@@ -84,6 +85,7 @@ std::string to_text(const tadds::AlignmentState& m) {
       "alignment sensor={} seq={} t={:.3f}s variant={} health={}\n"
       "  mounting rpy     = [{:+.4f}, {:+.4f}, {:+.4f}]°\n"
       "  zeta             = {} ± {} arcmin\n"
+      "  zeta_stat        = {} ± {} arcmin\n"
       "  phi              = {} ± {} arcmin\n"
       "  gyro bias        = {} ± {} °/h\n"
       "  accel bias       = {} ± {} µg\n"
@@ -92,7 +94,8 @@ std::string to_text(const tadds::AlignmentState& m) {
       "denoise delay {:.3f}s",
       m.sensor_id(), m.seq(), t_s(m.stamp_ns()), to_string(m.variant()), health_names(m.health()), mr[0] * kRadToDeg,
       mr[1] * kRadToDeg, mr[2] * kRadToDeg, vec(m.zeta_rad(), arcmin, "{:+.3f}"),
-      vec(m.zeta_sigma_rad(), arcmin, "{:.3f}"), vec(m.phi_rad(), arcmin, "{:+.3f}"),
+      vec(m.zeta_sigma_rad(), arcmin, "{:.3f}"), vec(m.zeta_stat_rad(), arcmin, "{:+.3f}"),
+      vec(m.zeta_stat_sigma_rad(), arcmin, "{:.3f}"), vec(m.phi_rad(), arcmin, "{:+.3f}"),
       vec(m.phi_sigma_rad(), arcmin, "{:.3f}"), vec(m.gyro_bias_b_radps(), dph, "{:+.3f}"),
       vec(m.gyro_bias_sigma_b_radps(), dph, "{:.3f}"), vec(m.accel_bias_b_mps2(), ug, "{:+.1f}"),
       vec(m.accel_bias_sigma_b_mps2(), ug, "{:.1f}"), vec(m.lever_arm_err_a_m(), 1.0, "{:+.3f}"),
@@ -134,6 +137,8 @@ nlohmann::json to_json(const tadds::AlignmentState& m) {
           {"phi_sigma_rad", m.phi_sigma_rad()},
           {"zeta_rad", m.zeta_rad()},
           {"zeta_sigma_rad", m.zeta_sigma_rad()},
+          {"zeta_stat_rad", m.zeta_stat_rad()},
+          {"zeta_stat_sigma_rad", m.zeta_stat_sigma_rad()},
           {"vel_err_n_mps", m.vel_err_n_mps()},
           {"vel_err_sigma_n_mps", m.vel_err_sigma_n_mps()},
           {"accel_bias_b_mps2", m.accel_bias_b_mps2()},

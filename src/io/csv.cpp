@@ -1,5 +1,11 @@
 #include "tadds/io/csv.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
 #include <fmt/format.h>
 
 #include <charconv>
@@ -145,6 +151,67 @@ void CsvWriter::close() {
   const bool closed = std::fclose(file_) == 0;
   file_ = nullptr;
   if (!ok || !closed) throw Error(fmt::format("{}: write failed (disk full?)", path_));
+}
+
+CsvAppender::CsvAppender(const std::string& path, std::vector<std::string> columns,
+                         const std::vector<std::string>& comment_lines)
+    : path_(path), columns_(std::move(columns)) {
+  const std::string header = fmt::format("{}", fmt::join(columns_, ","));
+  {
+    std::ifstream in(path);
+    std::string line;
+    while (in && std::getline(in, line)) {
+      if (skippable(line)) continue;
+      if (line != header)
+        throw Error(
+            fmt::format("{}: exists with another header (not a file of this kind and version: move it away or "
+                        "write elsewhere)",
+                        path));
+      appended_ = true;
+      break;
+    }
+  }
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw Error(fmt::format("{}: cannot open for appending: {}", path, std::strerror(errno)));
+  if (!appended_) {
+    std::string head;
+    for (const auto& c : comment_lines) head += "# " + c + "\n";
+    write_all(head + header + "\n");
+  }
+}
+
+CsvAppender::~CsvAppender() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void CsvAppender::write_all(const std::string& text) {
+  if (fd_ < 0) throw Error(fmt::format("{}: write after close", path_));
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd_, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw Error(fmt::format("{}: write failed: {}", path_, std::strerror(errno)));
+    done += static_cast<std::size_t>(n);
+  }
+}
+
+void CsvAppender::row(const std::vector<double>& values) {
+  if (values.size() != columns_.size())
+    throw Error(fmt::format("{}: row of {} values for {} columns", path_, values.size(), columns_.size()));
+  buf_.clear();
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (i) buf_.push_back(',');
+    fmt::format_to(std::back_inserter(buf_), "{}", values[i]);  // shortest round-trip form
+  }
+  buf_.push_back('\n');
+  write_all(buf_);
+}
+
+void CsvAppender::close() {
+  if (fd_ < 0) return;
+  const int rc = ::close(fd_);
+  fd_ = -1;
+  if (rc != 0) throw Error(fmt::format("{}: close failed: {}", path_, std::strerror(errno)));
 }
 
 }  // namespace tadds::io

@@ -53,18 +53,22 @@ std::optional<core::ImuIncrement> ImuCsvReader::next() {
 ImuCsvWriter::ImuCsvWriter(const std::string& path, const std::vector<std::string>& comments)
     : csv_(path, imu_csv_columns(), comments) {}
 
+void imu_csv_row(const core::ImuIncrement& s, std::vector<double>& out) {
+  out = {core::ns_to_s(s.stamp_ns),
+         s.dt_s,
+         static_cast<double>(s.seq),
+         s.dtheta_b_rad.x(),
+         s.dtheta_b_rad.y(),
+         s.dtheta_b_rad.z(),
+         s.dv_b_mps.x(),
+         s.dv_b_mps.y(),
+         s.dv_b_mps.z(),
+         static_cast<double>(s.status)};
+}
+
 void ImuCsvWriter::write(const core::ImuIncrement& s) {
-  const double v[10] = {core::ns_to_s(s.stamp_ns),
-                        s.dt_s,
-                        static_cast<double>(s.seq),
-                        s.dtheta_b_rad.x(),
-                        s.dtheta_b_rad.y(),
-                        s.dtheta_b_rad.z(),
-                        s.dv_b_mps.x(),
-                        s.dv_b_mps.y(),
-                        s.dv_b_mps.z(),
-                        static_cast<double>(s.status)};
-  csv_.row(v, 10);
+  imu_csv_row(s, row_);
+  csv_.row(row_);
 }
 
 std::vector<core::ImuIncrement> read_imu_csv(const std::string& path) {

@@ -96,31 +96,35 @@ std::optional<core::NavSample> NavCsvReader::next() {
 NavCsvWriter::NavCsvWriter(const std::string& path, const std::vector<std::string>& comments)
     : csv_(path, nav_csv_columns(), comments) {}
 
-void NavCsvWriter::write(const core::NavSample& s) {
+void nav_csv_row(const core::NavSample& s, std::vector<double>& out) {
   const core::Vec3 rpy = core::quat_to_euler(s.q_an);
-  const double v[22] = {core::ns_to_s(s.stamp_ns),
-                        static_cast<double>(s.seq),
-                        s.lat_rad,
-                        s.lon_rad,
-                        s.h_m,
-                        s.vel_n_mps.x(),
-                        s.vel_n_mps.y(),
-                        s.vel_n_mps.z(),
-                        s.q_an.w(),
-                        s.q_an.x(),
-                        s.q_an.y(),
-                        s.q_an.z(),
-                        rpy.x(),
-                        rpy.y(),
-                        rpy.z(),
-                        s.omega_ia_a_radps.x(),
-                        s.omega_ia_a_radps.y(),
-                        s.omega_ia_a_radps.z(),
-                        s.f_a_mps2.x(),
-                        s.f_a_mps2.y(),
-                        s.f_a_mps2.z(),
-                        static_cast<double>(s.validity)};
-  csv_.row(v, 22);
+  out = {core::ns_to_s(s.stamp_ns),
+         static_cast<double>(s.seq),
+         s.lat_rad,
+         s.lon_rad,
+         s.h_m,
+         s.vel_n_mps.x(),
+         s.vel_n_mps.y(),
+         s.vel_n_mps.z(),
+         s.q_an.w(),
+         s.q_an.x(),
+         s.q_an.y(),
+         s.q_an.z(),
+         rpy.x(),
+         rpy.y(),
+         rpy.z(),
+         s.omega_ia_a_radps.x(),
+         s.omega_ia_a_radps.y(),
+         s.omega_ia_a_radps.z(),
+         s.f_a_mps2.x(),
+         s.f_a_mps2.y(),
+         s.f_a_mps2.z(),
+         static_cast<double>(s.validity)};
+}
+
+void NavCsvWriter::write(const core::NavSample& s) {
+  nav_csv_row(s, row_);
+  csv_.row(row_);
 }
 
 std::vector<core::NavSample> read_nav_csv(const std::string& path) {

@@ -63,6 +63,23 @@ StateModel resolve_state_model(filter::Variant v, StateModel m) {
   return StateModel::kVAtt21;
 }
 
+int state_count(StateModel m) {
+  switch (m) {
+    case StateModel::kV15:
+      return filter::LayoutV::kN;
+    case StateModel::kVAtt18:
+      return filter::LayoutVAtt18::kN;
+    case StateModel::kVAtt24:
+      return filter::LayoutVAtt24::kN;
+    case StateModel::kVAtt30:
+      return filter::LayoutVAtt30::kN;
+    case StateModel::kAuto:
+    case StateModel::kVAtt21:
+      break;
+  }
+  return filter::LayoutVAtt::kN;
+}
+
 bool resolve_denoise(filter::Variant v, DenoiseMode m) {
   if (m == DenoiseMode::kAuto) return v == filter::Variant::kVAttWavelet;
   return m == DenoiseMode::kOn;
@@ -84,6 +101,12 @@ void AlignerConfig::validate() const {
     throw Error("aligner config: q_ab_nominal must be a unit quaternion");
   }
   if (!lever_arm_a_m.allFinite()) throw Error("aligner config: lever_arm_a_m must be finite");
+  if (q_ab_initial && (!q_ab_initial->coeffs().allFinite() || std::fabs(q_ab_initial->norm() - 1.0) > 1e-6))
+    throw Error("aligner config: q_ab_initial must be a unit quaternion");
+  if (lever_arm_initial_a_m && !lever_arm_initial_a_m->allFinite())
+    throw Error("aligner config: lever_arm_initial_a_m must be finite");
+  if (!init_accel_bias_b_mps2.allFinite() || !init_gyro_bias_b_radps.allFinite())
+    throw Error("aligner config: init_accel_bias_b_mps2 and init_gyro_bias_b_radps must be finite");
   const StateModel m = resolve_state_model(variant, model);
   const bool flex_state = m == StateModel::kVAtt21 || m == StateModel::kVAtt24 || m == StateModel::kVAtt30;
   if (flex_state && !(filter.init_flex_sigma_b_rad.minCoeff() > 0.0)) {
@@ -122,6 +145,7 @@ struct Aligner::Impl {
         }()) {
     cfg.validate();
     cfg.q_ab_nominal.normalize();
+    if (cfg.q_ab_initial) cfg.q_ab_initial->normalize();
     engine = make_engine(model, cfg);
     if (cfg.imu_rate_hz > 0.0) set_rate(cfg.imu_rate_hz);
   }
@@ -150,6 +174,7 @@ struct Aligner::Impl {
   bool warned_invalid_nav = false;
   std::array<std::optional<TimeNs>, 8> last_event;  // per health bit (bit index)
   std::uint32_t last_health = 0;
+  std::optional<TimeNs> last_emitted_ns;  // stamp of the last estimate delivered
   bool emitted_any = false;
   TimeNs next_out = kNever;
   std::uint64_t seq = 0;
@@ -357,8 +382,10 @@ struct Aligner::Impl {
       }
       engine->init(s, *m);
       next_out = period_ns(cfg.output_rate_hz) ? now_ns : kNever;
-      log(LogLevel::kInfo, "sensor " + std::to_string(cfg.sensor_id) + ": alignment initialised from the MINS at t=" +
-                               std::to_string(core::ns_to_s(now_ns)) + " s (" + variant_name(cfg.variant) + ")");
+      log(LogLevel::kInfo, "sensor " + std::to_string(cfg.sensor_id) +
+                               ": alignment initialised from the MINS at t=" + std::to_string(core::ns_to_s(now_ns)) +
+                               " s (" + variant_name(cfg.variant) + ", " + std::to_string(state_count(model)) +
+                               " states" + (cfg.q_ab_initial ? ", from an earlier estimate" : "") + ")");
     } else {
       const StepEvents ev = engine->step(s, m);
       ++imu_samples;
@@ -414,6 +441,7 @@ struct Aligner::Impl {
       }
     }
     if (h & kHealthFaultMask) h |= kHealthDegraded;
+    if (cfg.q_ab_initial) h |= kHealthWarmStart;
     return h;
   }
 
@@ -443,6 +471,7 @@ struct Aligner::Impl {
     emitted_any = true;
     if (!engine->initialized) return;
     const AlignmentEstimate e = build(h);
+    last_emitted_ns = e.stamp_ns;
     ++seq;
     ++counters.estimates;
     if (on_estimate) on_estimate(e);
@@ -451,7 +480,9 @@ struct Aligner::Impl {
   void finish() {
     flush_denoiser();
     process_pending(true);
-    if (engine->initialized) emit(health());
+    // The final estimate, unless the last one delivered is it already (same sample, same health).
+    const std::uint32_t h = health();
+    if (engine->initialized && (!last_emitted_ns || *last_emitted_ns != now_ns || h != last_health)) emit(h);
   }
 };
 

@@ -83,7 +83,10 @@ class Engine final : public EngineBase {
 
   explicit Engine(const AlignerConfig& cfg)
       : cfg_(cfg),
-        C_ab_nom_(cfg.q_ab_nominal.normalized().toRotationMatrix()),
+        C_ab_ref_(cfg.q_ab_nominal.normalized().toRotationMatrix()),
+        C_ab_nom_(cfg.q_ab_initial ? cfg.q_ab_initial->normalized().toRotationMatrix() : C_ab_ref_),
+        lever_arm_lin_a_m_(cfg.lever_arm_initial_a_m.value_or(cfg.lever_arm_a_m)),
+        zeta_offset_b_rad_(core::dcm_to_rotvec(C_ab_nom_ * C_ab_ref_.transpose())),
         vel_period_(period_ns(cfg.vel_update_hz)),
         att_period_(filter::kHasZeta<L> ? period_ns(cfg.att_update_hz) : 0),
         qc_const_(Model::noise_cov_constant(cfg.filter.process)) {
@@ -101,8 +104,8 @@ class Engine final : public EngineBase {
     nav_.q_bn = Quat(C_bn).normalized();
     nav_.vel_n_mps = velocity_match(m).compensated_mins_velocity();
     reset_position(m);
-    ba_.setZero();
-    bg_.setZero();
+    ba_ = cfg_.init_accel_bias_b_mps2;
+    bg_ = cfg_.init_gyro_bias_b_radps;
     phi_removed_.setZero();
     dv_removed_.setZero();
     p0_ = filter::initial_covariance<L>(cfg_.filter, C_bn);
@@ -191,18 +194,26 @@ class Engine final : public EngineBase {
     e.q_bn = nav_.q_bn;
     const Mat3 C_ab = core::rotvec_to_dcm(zeta) * C_ab_nom_;  // C_ab = exp([ζ×]) C̃_ab
     e.q_ab = Quat(C_ab).normalized();
-    e.mount_rpy_rad = core::dcm_to_euler(C_ab.transpose());  // euler_to_dcm(rpy) = C_ba, as the scenario's mounting_rpy
+    e.mount_rpy_rad =
+        core::dcm_to_euler(C_ab.transpose());  // euler_to_dcm(rpy) = C_ba, as the installation's mounting_rpy
     e.phi_rad = phi_removed_;
     e.phi_sigma_rad = sig(L::kPhi);
-    e.zeta_rad = zeta;
+    e.zeta_rad = against_nominal(zeta);
     e.zeta_sigma_rad = pz.diagonal().cwiseSqrt();
+    if constexpr (filter::kHasFlex<L>) {
+      e.zeta_stat_rad = against_nominal(ekf_.x().template segment<3>(L::kZetaStat));
+      e.zeta_stat_sigma_rad = sig(L::kZetaStat);
+    } else {
+      e.zeta_stat_rad = e.zeta_rad;
+      e.zeta_stat_sigma_rad = e.zeta_sigma_rad;
+    }
     e.vel_err_n_mps = dv_removed_;
     e.vel_err_sigma_n_mps = sig(L::kDv);
     e.accel_bias_b_mps2 = ba_;
     e.accel_bias_sigma_b_mps2 = sig(L::kAccelBias);
     e.gyro_bias_b_radps = bg_;
     e.gyro_bias_sigma_b_radps = sig(L::kGyroBias);
-    e.lever_arm_err_a_m = ekf_.x().template segment<3>(L::kLeverArm);
+    e.lever_arm_err_a_m = ekf_.x().template segment<3>(L::kLeverArm) + lever_arm_lin_a_m_ - cfg_.lever_arm_a_m;
     e.lever_arm_err_sigma_a_m = sig(L::kLeverArm);
   }
 
@@ -213,7 +224,9 @@ class Engine final : public EngineBase {
     s.accel_bias_b_mps2 = ba_;
     s.gyro_bias_b_radps = bg_;
     zeta_estimate(s.zeta_b_rad, s.P_zeta);
-    s.lever_arm_err_a_m = ekf_.x().template segment<3>(L::kLeverArm);
+    s.zeta_b_rad = against_nominal(s.zeta_b_rad);
+    const Vec3 lever_offset = lever_arm_lin_a_m_ - cfg_.lever_arm_a_m;
+    s.lever_arm_err_a_m = ekf_.x().template segment<3>(L::kLeverArm) + lever_offset;
     // projection onto [δV, φ, ε_a, ε_g, (ζ), δr]
     constexpr int nc = filter::kHasZeta<L> ? 18 : 15;
     Eigen::MatrixXd T = Eigen::MatrixXd::Zero(nc, L::kN);
@@ -224,6 +237,9 @@ class Engine final : public EngineBase {
     }
     T.block<3, 3>(nc - 3, L::kLeverArm).setIdentity();
     s.x_common = T * ekf_.x();
+    // ζ and δr against the nominal mounting and lever arm (first order in the prior's offset)
+    if constexpr (filter::kHasZeta<L>) s.x_common.segment<3>(12) += zeta_offset_b_rad_;
+    s.x_common.segment<3>(nc - 3) += lever_offset;
     s.P_common = T * ekf_.P() * T.transpose();
     return s;
   }
@@ -243,7 +259,7 @@ class Engine final : public EngineBase {
     vm.C_an = m.q_an.toRotationMatrix();
     vm.omega_ia_a_radps = m.omega_ia_a_radps;
     vm.omega_ie_n_radps = core::omega_ie_n(m.lat_rad);
-    vm.lever_arm_a_m = cfg_.lever_arm_a_m;
+    vm.lever_arm_a_m = lever_arm_lin_a_m_;
     vm.R = vm.C_an * R_v_a_ * vm.C_an.transpose();
     return vm;
   }
@@ -252,7 +268,7 @@ class Engine final : public EngineBase {
     nav_.lat_rad = m.lat_rad;
     nav_.lon_rad = m.lon_rad;
     nav_.h_m = m.h_m;
-    offset_position(nav_.lat_rad, nav_.lon_rad, nav_.h_m, m.q_an.toRotationMatrix() * cfg_.lever_arm_a_m);
+    offset_position(nav_.lat_rad, nav_.lon_rad, nav_.h_m, m.q_an.toRotationMatrix() * lever_arm_lin_a_m_);
   }
 
   void report_s(InnovationRecord::Kind k, TimeNs t, const Vec3& nu, const Mat3& S, double nis,
@@ -305,6 +321,12 @@ class Engine final : public EngineBase {
     t_acc_ = 0.0;
   }
 
+  /// ζ of a mounting exp([ζ_f×]) C̃_ab about the linearisation mounting, against the nominal one.
+  Vec3 against_nominal(const Vec3& zeta_f) const {
+    if (!cfg_.q_ab_initial) return zeta_f;
+    return core::dcm_to_rotvec(core::rotvec_to_dcm(zeta_f) * C_ab_nom_ * C_ab_ref_.transpose());
+  }
+
   void zeta_estimate(Vec3& zeta, Mat3& pz) const {
     const Cov& P = ekf_.P();
     if constexpr (filter::kHasZeta<L>) {
@@ -324,7 +346,10 @@ class Engine final : public EngineBase {
   }
 
   const AlignerConfig& cfg_;
-  const Mat3 C_ab_nom_;
+  const Mat3 C_ab_ref_;           // nominal mounting: estimates are reported against it
+  const Mat3 C_ab_nom_;           // mounting the filter linearises about (nominal, or the prior's)
+  const Vec3 lever_arm_lin_a_m_;  // lever arm the velocity match uses (nominal, or the prior's)
+  const Vec3 zeta_offset_b_rad_;  // ζ of C_ab_nom_ against C_ab_ref_
   const TimeNs vel_period_, att_period_;
   Mat3 R_v_a_, R_att_b_;  // measurement noise in the MINS / SIMU axes
   filter::GateConfig vel_gate_, att_gate_;

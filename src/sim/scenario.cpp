@@ -6,10 +6,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
+#include <filesystem>
 #include <set>
-#include <sstream>
 
+#include "../config/installation_yaml.hpp"
 #include "tadds/core/error.hpp"
 #include "tadds/core/rotations.hpp"
 #include "tadds/core/units.hpp"
@@ -21,38 +21,65 @@ using units::kDegPerHour_radps;
 using units::kDegToRad;
 using units::kMicroG_mps2;
 
-namespace {
-constexpr double kMilliG_mps2 = 1e-3 * units::kG0_mps2;
-}
-
 Mat3 SimuSpec::c_ab_nominal() const {
   return core::euler_to_dcm(mounting_rpy_rad).transpose();
 }
 
-SimuSpec default_simu() {
-  SimuSpec s;
-  s.sensor_id = 1;
-  s.name = "wing_pylon";
-  s.rate_hz = 200.0;
-  s.lever_arm_m = Vec3(-2.0, 4.5, 0.5);
-  s.misalignment_rad = Vec3(0.5, 1.0, 1.0) * kDegToRad;
-  // sensors, flexure: the struct defaults (Table 4; σ = 3', τ = 0.5 s; 5/5/10 mm, 1 s).
-  VibrationMode a1, a2, l1, l2;
-  a1.frequency_hz = 8.0;
-  a1.damping = 0.1;
-  a1.sigma = Vec3::Constant(0.2 * kArcminToRad);
-  a2.frequency_hz = 20.0;
-  a2.damping = 0.05;
-  a2.sigma = Vec3::Constant(0.1 * kArcminToRad);
-  l1.frequency_hz = 12.0;
-  l1.damping = 0.1;
-  l1.sigma = Vec3::Constant(20.0 * kMilliG_mps2);
-  l2.frequency_hz = 25.0;
-  l2.damping = 0.05;
-  l2.sigma = Vec3::Constant(20.0 * kMilliG_mps2);
-  s.vibration.angular = {a1, a2};
-  s.vibration.linear = {l1, l2};
+SensorSpec SensorSpec::of(const config::SensorGrade& g) {
+  SensorSpec s;
+  s.accel_bias_sigma_mps2 = g.accel_bias_sigma_mps2;
+  s.accel_noise_mps2_rthz = g.accel_noise_mps2_rthz;
+  s.gyro_bias_sigma_radps = g.gyro_bias_sigma_radps;
+  s.gyro_noise_radps_rthz = g.gyro_noise_radps_rthz;
+  s.accel_scale_sigma = g.accel_scale_sigma;
+  s.gyro_scale_sigma = g.gyro_scale_sigma;
+  s.accel_quantum_mps = g.accel_quantum_mps;
+  s.gyro_quantum_rad = g.gyro_quantum_rad;
   return s;
+}
+
+SimuSpec resolve_station(const config::StationSpec& st, const StationTruth* t) {
+  SimuSpec s;
+  s.sensor_id = st.sensor_id;
+  s.name = st.name;
+  s.rate_hz = st.rate_hz;
+  s.lever_arm_m = st.lever_arm_a_m;
+  s.mounting_rpy_rad = st.mounting_rpy_rad;
+  s.sensors = SensorSpec::of(st.grade);
+  s.flexure = st.flexure;
+  s.vibration = st.vibration;
+  s.misalignment_sigma_rad = st.mounting_sigma_rad;
+  s.lever_arm_error_sigma_m = st.lever_arm_sigma_a_m;
+  if (t == nullptr) return s;
+  s.time_offset_s = t->time_offset_s;
+  if (t->misalignment_rad) {
+    s.misalignment_rad = *t->misalignment_rad;
+    s.misalignment_sigma_rad.setZero();
+  }
+  if (t->lever_arm_error_m) {
+    s.lever_arm_error_m = *t->lever_arm_error_m;
+    s.lever_arm_error_sigma_m.setZero();
+  }
+  if (t->sensors) s.sensors = *t->sensors;
+  if (t->flexure) s.flexure = *t->flexure;
+  if (t->vibration) s.vibration = *t->vibration;
+  return s;
+}
+
+void add_station(Scenario& s, const config::StationSpec& station, const StationTruth& truth) {
+  StationTruth t = truth;
+  t.sensor_id = station.sensor_id;
+  s.installation.stations.push_back(station);
+  s.simu.push_back(resolve_station(station, &t));
+}
+
+std::size_t Scenario::station_index(std::uint32_t sensor_id) const {
+  for (std::size_t i = 0; i < simu.size(); ++i)
+    if (simu[i].sensor_id == sensor_id) return i;
+  std::string ids;
+  for (const auto& u : simu) ids += (ids.empty() ? "" : ", ") + std::to_string(u.sensor_id);
+  throw Error(fmt::format("scenario {}: no SIMU station with sensor_id {} (it has sensor_id {})", source, sensor_id,
+                          ids.empty() ? "none" : ids));
 }
 
 Scenario default_scenario() {
@@ -61,7 +88,12 @@ Scenario default_scenario() {
   s.source = "built-in default_scenario()";
   s.seed = 1;
   s.flight = c_manoeuvre_plan();
-  s.simu = {default_simu()};
+  s.installation = config::default_installation();
+  s.mins.rate_hz = s.installation.mins.rate_hz;
+  StationTruth t;
+  t.sensor_id = 1;
+  t.misalignment_rad = Vec3(0.5, 1.0, 1.0) * kDegToRad;  // the paper's roll, pitch, yaw
+  s.simu = {resolve_station(s.installation.stations[0], &t)};
   return s;
 }
 
@@ -81,10 +113,20 @@ void Scenario::validate() const {
   for (double v :
        {me.attitude_noise_rad, me.velocity_noise_mps, me.position_noise_m, me.rate_noise_radps, me.accel_noise_mps2})
     if (!(v >= 0.0) || !std::isfinite(v)) fail("mins.errors: noise levels must be finite and >= 0");
+  try {
+    installation.validate();
+  } catch (const Error& e) {
+    fail(e.what());
+  }
+  if (simu.size() != installation.stations.size())
+    fail(fmt::format("{} simulated stations for the installation's {}", simu.size(), installation.stations.size()));
   std::set<std::uint32_t> ids;
   for (std::size_t i = 0; i < simu.size(); ++i) {
+    if (simu[i].sensor_id != installation.stations[i].sensor_id)
+      fail(fmt::format("simulated station {} has sensor_id {}, the installation's station {} has {}", i,
+                       simu[i].sensor_id, i, installation.stations[i].sensor_id));
     const SimuSpec& s = simu[i];
-    const std::string at = fmt::format("simu[{}] (sensor_id {})", i, s.sensor_id);
+    const std::string at = fmt::format("truth of station {} (sensor_id {})", i, s.sensor_id);
     if (!ids.insert(s.sensor_id).second) fail(at + ": sensor_id is not unique");
     if (!(s.rate_hz > 0.0 && s.rate_hz <= 2000.0)) fail(at + ": rate_hz must be in (0, 2000]");
     if (!(s.time_offset_s >= 0.0 && s.time_offset_s < 1.0 / s.rate_hz))
@@ -94,7 +136,9 @@ void Scenario::validate() const {
       fail(at + ": lever arm, mounting and misalignment must be finite");
     if (s.lever_arm_m.norm() > 100.0) fail(at + ": lever_arm_m longer than 100 m");
     if (s.misalignment_rad.norm() > 10.0 * kDegToRad) fail(at + ": misalignment above 10° is not a small angle");
-    if (!(s.lever_arm_error_sigma_m >= 0.0) || !(s.misalignment_sigma_rad >= 0.0)) fail(at + ": sigmas must be >= 0");
+    if (!(s.lever_arm_error_sigma_m.minCoeff() >= 0.0) || !(s.misalignment_sigma_rad.minCoeff() >= 0.0) ||
+        !finite3(s.lever_arm_error_sigma_m) || !finite3(s.misalignment_sigma_rad))
+      fail(at + ": sigmas must be finite and >= 0");
     const SensorSpec& ss = s.sensors;
     for (double v :
          {ss.accel_bias_sigma_mps2, ss.accel_noise_mps2_rthz, ss.gyro_bias_sigma_radps, ss.gyro_noise_radps_rthz,
@@ -128,332 +172,236 @@ void Scenario::validate() const {
 
 namespace {
 
+using config::detail::YamlReader;
+
 class Reader {
  public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-
-  [[noreturn]] void fail(const YAML::Node& n, const std::string& path, const std::string& what) const {
-    const YAML::Mark m = n.Mark();
-    if (m.line >= 0) throw Error(fmt::format("{}:{}:{}: {}: {}", source_, m.line + 1, m.column + 1, path, what));
-    throw Error(fmt::format("{}: {}: {}", source_, path, what));
-  }
-
-  void expect_map(const YAML::Node& n, const std::string& path) const {
-    if (!n.IsMap()) fail(n, path, "expected a mapping (key: value)");
-  }
-
-  /// Rejects keys not in `allowed`, naming the key and listing the allowed ones.
-  void check_keys(const YAML::Node& map, const std::string& path, const std::vector<std::string>& allowed) const {
-    expect_map(map, path);
-    for (const auto& kv : map) {
-      const std::string key = kv.first.as<std::string>();
-      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(kv.first, join(path, key), fmt::format("unknown key '{}' (allowed here: {})", key, list));
-      }
-    }
-  }
-
-  static std::string join(const std::string& path, const std::string& key) {
-    return path.empty() ? key : path + "." + key;
-  }
-
-  double number(const YAML::Node& n, const std::string& path) const {
-    if (!n.IsScalar()) fail(n, path, "expected a number");
-    double v;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(n, path, fmt::format("'{}' is not a number", n.Scalar()));
-    }
-    if (!std::isfinite(v)) fail(n, path, "must be finite");
-    return v;
-  }
-
-  double get(const YAML::Node& map, const std::string& path, const std::string& key, double def) const {
-    const YAML::Node n = map[key];
-    return n ? number(n, join(path, key)) : def;
-  }
-
-  /// A 3-vector: [x, y, z], or one number for all three axes.
-  Vec3 get3(const YAML::Node& map, const std::string& path, const std::string& key, const Vec3& def) const {
-    const YAML::Node n = map[key];
-    if (!n) return def;
-    const std::string p = join(path, key);
-    if (n.IsScalar()) return Vec3::Constant(number(n, p));
-    if (!n.IsSequence() || n.size() != 3) fail(n, p, "expected [x, y, z] or one number");
-    return Vec3(number(n[0], p + "[0]"), number(n[1], p + "[1]"), number(n[2], p + "[2]"));
-  }
-
-  std::optional<Vec3> get3_opt(const YAML::Node& map, const std::string& path, const std::string& key) const {
-    if (!map[key]) return std::nullopt;
-    return get3(map, path, key, Vec3::Zero());
-  }
-
-  /// A number in file units times `scale` (to SI), or `current` (already SI) when absent.
-  double getu(const YAML::Node& map, const std::string& path, const std::string& key, double current,
-              double scale) const {
-    return map[key] ? number(map[key], join(path, key)) * scale : current;
-  }
-  Vec3 get3u(const YAML::Node& map, const std::string& path, const std::string& key, const Vec3& current,
-             double scale) const {
-    return map[key] ? (get3(map, path, key, Vec3::Zero()) * scale).eval() : current;
-  }
-
-  bool get_bool(const YAML::Node& map, const std::string& path, const std::string& key, bool def) const {
-    const YAML::Node n = map[key];
-    if (!n) return def;
-    try {
-      return n.as<bool>();
-    } catch (const YAML::Exception&) {
-      fail(n, join(path, key), "expected true or false");
-    }
-  }
-
-  std::string get_string(const YAML::Node& map, const std::string& path, const std::string& key,
-                         const std::string& def) const {
-    const YAML::Node n = map[key];
-    if (!n) return def;
-    if (!n.IsScalar()) fail(n, join(path, key), "expected a string");
-    return n.Scalar();
-  }
-
-  std::uint64_t get_uint(const YAML::Node& map, const std::string& path, const std::string& key,
-                         std::uint64_t def) const {
-    const YAML::Node n = map[key];
-    if (!n) return def;
-    try {
-      if (!n.IsScalar() || n.Scalar().empty() || n.Scalar()[0] == '-') throw YAML::Exception(n.Mark(), "");
-      return n.as<std::uint64_t>();
-    } catch (const YAML::Exception&) {
-      fail(n, join(path, key), "expected a non-negative integer");
-    }
-  }
-
-  int get_int(const YAML::Node& map, const std::string& path, const std::string& key, int def) const {
-    const YAML::Node n = map[key];
-    if (!n) return def;
-    try {
-      return n.as<int>();
-    } catch (const YAML::Exception&) {
-      fail(n, join(path, key), "expected an integer");
-    }
-  }
+  explicit Reader(const YamlReader& r) : r_(r) {}
 
   Segment segment(const YAML::Node& n, const std::string& p) const {
-    expect_map(n, p);
+    r_.expect_map(n, p);
     const YAML::Node t = n["type"];
-    if (!t) fail(n, p, "missing key 'type' (straight, turn, climb, speed, wing_rock, s_weave)");
-    const std::string type = get_string(n, p, "type", "");
+    if (!t) r_.fail(n, p, "missing key 'type' (straight, turn, climb, speed, wing_rock, s_weave)");
+    const std::string type = r_.get_string(n, p, "type", "");
     Segment s;
     auto need = [&](const std::string& key) {
-      if (!n[key]) fail(n, p, fmt::format("a {} segment needs '{}'", type, key));
-      return get(n, p, key, 0.0);
+      if (!n[key]) r_.fail(n, p, fmt::format("a {} segment needs '{}'", type, key));
+      return r_.get(n, p, key, 0.0);
     };
     if (type == "straight") {
-      check_keys(n, p, {"type", "duration_s"});
+      r_.check_keys(n, p, {"type", "duration_s"});
       s.type = Segment::Type::kStraight;
       s.duration_s = need("duration_s");
     } else if (type == "turn") {
-      check_keys(n, p, {"type", "turn_rate_dps", "heading_change_deg", "duration_s", "roll_s"});
+      r_.check_keys(n, p, {"type", "turn_rate_dps", "heading_change_deg", "duration_s", "roll_s"});
       s.type = Segment::Type::kTurn;
       s.turn_rate_radps = need("turn_rate_dps") * kDegToRad;
-      s.roll_s = get(n, p, "roll_s", 3.0);
+      s.roll_s = r_.get(n, p, "roll_s", 3.0);
       const bool by_heading = static_cast<bool>(n["heading_change_deg"]), by_time = static_cast<bool>(n["duration_s"]);
-      if (by_heading == by_time) fail(n, p, "a turn needs exactly one of 'heading_change_deg' and 'duration_s'");
+      if (by_heading == by_time) r_.fail(n, p, "a turn needs exactly one of 'heading_change_deg' and 'duration_s'");
       if (by_heading) {
-        const double dpsi = get(n, p, "heading_change_deg", 0.0) * kDegToRad;
+        const double dpsi = r_.get(n, p, "heading_change_deg", 0.0) * kDegToRad;
         if (!(dpsi > 0.0))
-          fail(n["heading_change_deg"], join(p, "heading_change_deg"),
-               "must be > 0 (the sign of turn_rate_dps gives the direction)");
+          r_.fail(n["heading_change_deg"], YamlReader::join(p, "heading_change_deg"),
+                  "must be > 0 (the sign of turn_rate_dps gives the direction)");
+        if (!(std::abs(s.turn_rate_radps) > 0.0))
+          r_.fail(n["turn_rate_dps"], YamlReader::join(p, "turn_rate_dps"), "must not be 0 in a turn by heading");
         s.duration_s = dpsi / std::abs(s.turn_rate_radps) + s.roll_s;
       } else {
-        s.duration_s = get(n, p, "duration_s", 0.0);
+        s.duration_s = r_.get(n, p, "duration_s", 0.0);
       }
     } else if (type == "climb") {
-      check_keys(n, p, {"type", "flight_path_deg", "transition_s", "duration_s"});
+      r_.check_keys(n, p, {"type", "flight_path_deg", "transition_s", "duration_s"});
       s.type = Segment::Type::kClimb;
       s.flight_path_rad = need("flight_path_deg") * kDegToRad;
-      s.transition_s = get(n, p, "transition_s", 3.0);
+      s.transition_s = r_.get(n, p, "transition_s", 3.0);
       s.duration_s = need("duration_s");
     } else if (type == "speed") {
-      check_keys(n, p, {"type", "speed_mps", "duration_s"});
+      r_.check_keys(n, p, {"type", "speed_mps", "duration_s"});
       s.type = Segment::Type::kSpeed;
       s.speed_mps = need("speed_mps");
       s.duration_s = need("duration_s");
     } else if (type == "wing_rock") {
-      check_keys(n, p, {"type", "amplitude_deg", "frequency_hz", "cycles"});
+      r_.check_keys(n, p, {"type", "amplitude_deg", "frequency_hz", "cycles"});
       s.type = Segment::Type::kWingRock;
       s.amplitude_rad = need("amplitude_deg") * kDegToRad;
       s.frequency_hz = need("frequency_hz");
-      s.cycles = get_int(n, p, "cycles", 0);
-      if (!(s.frequency_hz > 0.0)) fail(n, p, "frequency_hz must be > 0");
+      s.cycles = r_.get_int(n, p, "cycles", 0);
+      if (!(s.frequency_hz > 0.0)) r_.fail(n, p, "frequency_hz must be > 0");
       s.duration_s = s.cycles / s.frequency_hz;
     } else if (type == "s_weave") {
-      check_keys(n, p, {"type", "turn_rate_dps", "period_s", "cycles"});
+      r_.check_keys(n, p, {"type", "turn_rate_dps", "period_s", "cycles"});
       s.type = Segment::Type::kSWeave;
       s.turn_rate_radps = need("turn_rate_dps") * kDegToRad;
       s.period_s = need("period_s");
-      s.cycles = get_int(n, p, "cycles", 0);
+      s.cycles = r_.get_int(n, p, "cycles", 0);
       s.duration_s = s.cycles * s.period_s;
     } else {
-      fail(t, join(p, "type"),
-           fmt::format("unknown segment type '{}' (straight, turn, climb, speed, wing_rock, s_weave)", type));
+      r_.fail(t, YamlReader::join(p, "type"),
+              fmt::format("unknown segment type '{}' (straight, turn, climb, speed, wing_rock, s_weave)", type));
     }
     return s;
   }
 
-  std::vector<VibrationMode> modes(const YAML::Node& n, const std::string& p, bool angular) const {
-    if (!n.IsSequence()) fail(n, p, "expected a list of modes");
-    std::vector<VibrationMode> out;
-    const std::string sig = angular ? "sigma_arcmin" : "sigma_mg";
-    for (std::size_t i = 0; i < n.size(); ++i) {
-      const std::string pi = fmt::format("{}[{}]", p, i);
-      check_keys(n[i], pi, {"frequency_hz", "damping", sig});
-      if (!n[i]["frequency_hz"] || !n[i][sig]) fail(n[i], pi, fmt::format("a mode needs 'frequency_hz' and '{}'", sig));
-      VibrationMode m;
-      m.frequency_hz = get(n[i], pi, "frequency_hz", 0.0);
-      m.damping = get(n[i], pi, "damping", 0.1);
-      m.sigma = get3(n[i], pi, sig, Vec3::Zero()) * (angular ? kArcminToRad : kMilliG_mps2);
-      out.push_back(m);
+  StationTruth truth(const YAML::Node& n, const std::string& p, const config::Installation& inst) const {
+    r_.check_keys(n, p,
+                  {"sensor_id", "time_offset_s", "misalignment_deg", "lever_arm_error_m", "sensors", "structure"});
+    if (!n["sensor_id"]) r_.fail(n, p, "missing key 'sensor_id' (the installation station this truth belongs to)");
+    StationTruth t;
+    t.sensor_id = r_.get_uint32(n, p, "sensor_id", 0);
+    const config::StationSpec* st = inst.find(t.sensor_id);
+    if (!st)
+      r_.fail(n["sensor_id"], YamlReader::join(p, "sensor_id"),
+              fmt::format("the installation {} has no station {} (it has sensor_id {})", inst.source, t.sensor_id,
+                          fmt::join(inst.sensor_ids(), ", ")));
+    t.time_offset_s = r_.get(n, p, "time_offset_s", 0.0);
+    if (!(t.time_offset_s >= 0.0 && t.time_offset_s < 1.0 / st->rate_hz))
+      r_.fail(n["time_offset_s"], YamlReader::join(p, "time_offset_s"),
+              fmt::format("{:g} must be in [0, 1/rate = {:g}) s", t.time_offset_s, 1.0 / st->rate_hz));
+    if (n["misalignment_deg"]) {
+      t.misalignment_rad = r_.get3(n, p, "misalignment_deg", Vec3::Zero()) * kDegToRad;
+      if (t.misalignment_rad->norm() > 10.0 * kDegToRad)
+        r_.fail(n["misalignment_deg"], YamlReader::join(p, "misalignment_deg"),
+                "above 10° is not a small angle (the error model is a small-angle one)");
     }
-    return out;
-  }
-
-  SimuSpec simu(const YAML::Node& n, const std::string& p, std::size_t index) const {
-    check_keys(
-        n, p,
-        {"sensor_id", "name", "rate_hz", "time_offset_s", "lever_arm_m", "lever_arm_error_m", "lever_arm_error_sigma_m",
-         "mounting_rpy_deg", "misalignment_deg", "misalignment_sigma_deg", "sensors", "flexure", "vibration"});
-    SimuSpec s = default_simu();
-    const std::uint64_t id = get_uint(n, p, "sensor_id", index + 1);
-    if (id > 0xFFFFFFFFULL) fail(n["sensor_id"], join(p, "sensor_id"), "must fit in 32 bits");
-    s.sensor_id = static_cast<std::uint32_t>(id);
-    s.name = get_string(n, p, "name", fmt::format("simu{}", s.sensor_id));
-    s.rate_hz = get(n, p, "rate_hz", s.rate_hz);
-    s.time_offset_s = get(n, p, "time_offset_s", s.time_offset_s);
-    s.lever_arm_m = get3(n, p, "lever_arm_m", s.lever_arm_m);
-    s.lever_arm_error_m = get3(n, p, "lever_arm_error_m", s.lever_arm_error_m);
-    s.lever_arm_error_sigma_m = get(n, p, "lever_arm_error_sigma_m", s.lever_arm_error_sigma_m);
-    s.mounting_rpy_rad = get3u(n, p, "mounting_rpy_deg", s.mounting_rpy_rad, kDegToRad);
-    s.misalignment_rad = get3u(n, p, "misalignment_deg", s.misalignment_rad, kDegToRad);
-    s.misalignment_sigma_rad = getu(n, p, "misalignment_sigma_deg", s.misalignment_sigma_rad, kDegToRad);
+    if (n["lever_arm_error_m"]) {
+      t.lever_arm_error_m = r_.get3(n, p, "lever_arm_error_m", Vec3::Zero());
+      if (t.lever_arm_error_m->norm() > 10.0)
+        r_.fail(n["lever_arm_error_m"], YamlReader::join(p, "lever_arm_error_m"), "longer than 10 m");
+    }
     if (const YAML::Node ss = n["sensors"]) {
-      const std::string q = join(p, "sensors");
-      check_keys(ss, q,
-                 {"accel_bias_ug", "accel_bias_value_ug", "accel_noise_ug_rthz", "gyro_bias_dph", "gyro_bias_value_dph",
-                  "gyro_noise_dph_rthz", "accel_scale_factor_ppm", "gyro_scale_factor_ppm", "accel_quantum_mps",
-                  "gyro_quantum_rad"});
-      SensorSpec& e = s.sensors;
-      e.accel_bias_sigma_mps2 = getu(ss, q, "accel_bias_ug", e.accel_bias_sigma_mps2, kMicroG_mps2);
-      e.accel_noise_mps2_rthz = getu(ss, q, "accel_noise_ug_rthz", e.accel_noise_mps2_rthz, kMicroG_mps2);
-      e.gyro_bias_sigma_radps = getu(ss, q, "gyro_bias_dph", e.gyro_bias_sigma_radps, kDegPerHour_radps);
-      e.gyro_noise_radps_rthz = getu(ss, q, "gyro_noise_dph_rthz", e.gyro_noise_radps_rthz, kDegPerHour_radps);
-      if (auto v = get3_opt(ss, q, "accel_bias_value_ug")) e.accel_bias_mps2 = *v * kMicroG_mps2;
-      if (auto v = get3_opt(ss, q, "gyro_bias_value_dph")) e.gyro_bias_radps = *v * kDegPerHour_radps;
-      e.accel_scale_sigma = getu(ss, q, "accel_scale_factor_ppm", e.accel_scale_sigma, 1e-6);
-      e.gyro_scale_sigma = getu(ss, q, "gyro_scale_factor_ppm", e.gyro_scale_sigma, 1e-6);
-      e.accel_quantum_mps = get(ss, q, "accel_quantum_mps", e.accel_quantum_mps);
-      e.gyro_quantum_rad = get(ss, q, "gyro_quantum_rad", e.gyro_quantum_rad);
+      const std::string q = YamlReader::join(p, "sensors");
+      r_.check_keys(ss, q,
+                    {"accel_bias_ug", "accel_bias_value_ug", "accel_noise_ug_rthz", "gyro_bias_dph",
+                     "gyro_bias_value_dph", "gyro_noise_dph_rthz", "accel_scale_factor_ppm", "gyro_scale_factor_ppm",
+                     "accel_quantum_mps", "gyro_quantum_rad"});
+      SensorSpec e = SensorSpec::of(st->grade);
+      e.accel_bias_sigma_mps2 = r_.getu(ss, q, "accel_bias_ug", e.accel_bias_sigma_mps2, kMicroG_mps2);
+      e.accel_noise_mps2_rthz = r_.getu(ss, q, "accel_noise_ug_rthz", e.accel_noise_mps2_rthz, kMicroG_mps2);
+      e.gyro_bias_sigma_radps = r_.getu(ss, q, "gyro_bias_dph", e.gyro_bias_sigma_radps, kDegPerHour_radps);
+      e.gyro_noise_radps_rthz = r_.getu(ss, q, "gyro_noise_dph_rthz", e.gyro_noise_radps_rthz, kDegPerHour_radps);
+      if (auto v = r_.get3_opt(ss, q, "accel_bias_value_ug")) e.accel_bias_mps2 = *v * kMicroG_mps2;
+      if (auto v = r_.get3_opt(ss, q, "gyro_bias_value_dph")) e.gyro_bias_radps = *v * kDegPerHour_radps;
+      e.accel_scale_sigma = r_.getu(ss, q, "accel_scale_factor_ppm", e.accel_scale_sigma, 1e-6);
+      e.gyro_scale_sigma = r_.getu(ss, q, "gyro_scale_factor_ppm", e.gyro_scale_sigma, 1e-6);
+      e.accel_quantum_mps = r_.get(ss, q, "accel_quantum_mps", e.accel_quantum_mps);
+      e.gyro_quantum_rad = r_.get(ss, q, "gyro_quantum_rad", e.gyro_quantum_rad);
+      t.sensors = e;
     }
-    if (const YAML::Node f = n["flexure"]) {
-      const std::string q = join(p, "flexure");
-      check_keys(f, q, {"angular_sigma_arcmin", "angular_tau_s", "linear_sigma_m", "linear_tau_s"});
-      FlexureSpec& x = s.flexure;
-      x.angular_sigma_rad = get3u(f, q, "angular_sigma_arcmin", x.angular_sigma_rad, kArcminToRad);
-      x.angular_tau_s = get3(f, q, "angular_tau_s", x.angular_tau_s);
-      x.linear_sigma_m = get3(f, q, "linear_sigma_m", x.linear_sigma_m);
-      x.linear_tau_s = get3(f, q, "linear_tau_s", x.linear_tau_s);
+    if (const YAML::Node x = n["structure"]) {
+      FlexureSpec f = st->flexure;
+      VibrationSpec v = st->vibration;
+      config::detail::read_structure(r_, x, YamlReader::join(p, "structure"), f, v);
+      t.flexure = f;
+      t.vibration = v;
     }
-    if (const YAML::Node v = n["vibration"]) {
-      const std::string q = join(p, "vibration");
-      check_keys(v, q, {"angular", "linear"});
-      if (v["angular"]) s.vibration.angular = modes(v["angular"], join(q, "angular"), true);
-      if (v["linear"]) s.vibration.linear = modes(v["linear"], join(q, "linear"), false);
-    }
-    return s;
+    return t;
   }
 
   Scenario scenario(const YAML::Node& root) const {
     Scenario s = default_scenario();
-    s.source = source_;
-    if (root.IsNull()) return s;  // an empty file is the default scenario
-    check_keys(root, "", {"name", "seed", "start", "flight", "mins", "simu"});
-    s.name = get_string(root, "", "name", s.name);
-    s.seed = get_uint(root, "", "seed", s.seed);
+    s.source = r_.source();
+    if (!root || root.IsNull()) return s;  // an empty file is the default scenario
+    r_.check_keys(root, "", {"name", "seed", "installation", "start", "flight", "mins", "truth"});
+    s.name = r_.get_string(root, "", "name", s.name);
+    s.seed = r_.get_uint(root, "", "seed", s.seed);
+    std::vector<StationTruth> truths;
+    if (const YAML::Node in = root["installation"]) {
+      if (in.IsScalar()) {
+        // A path, relative to the scenario file's directory.
+        std::filesystem::path ip(in.Scalar());
+        if (ip.is_relative()) ip = std::filesystem::path(r_.source()).parent_path() / ip;
+        try {
+          s.installation = config::load_installation(ip.lexically_normal().string());
+        } catch (const Error& e) {
+          r_.fail(in, "installation", e.what());
+        }
+      } else {
+        s.installation = config::detail::read_installation(r_, in, "installation");
+      }
+    } else {
+      // The built-in installation keeps the built-in truth (the paper's misalignment).
+      truths.push_back(StationTruth{});
+      truths.back().misalignment_rad = s.simu[0].misalignment_rad;
+    }
     if (const YAML::Node st = root["start"]) {
-      check_keys(st, "start", {"time_s", "lat_deg", "lon_deg", "h_m", "heading_deg", "speed_mps"});
+      r_.check_keys(st, "start", {"time_s", "lat_deg", "lon_deg", "h_m", "heading_deg", "speed_mps"});
       FlightStart& f = s.flight.start;
-      f.time_s = get(st, "start", "time_s", f.time_s);
-      f.lat_rad = getu(st, "start", "lat_deg", f.lat_rad, kDegToRad);
-      f.lon_rad = getu(st, "start", "lon_deg", f.lon_rad, kDegToRad);
-      f.h_m = get(st, "start", "h_m", f.h_m);
-      f.heading_rad = getu(st, "start", "heading_deg", f.heading_rad, kDegToRad);
-      f.speed_mps = get(st, "start", "speed_mps", f.speed_mps);
+      f.time_s = r_.get(st, "start", "time_s", f.time_s);
+      f.lat_rad = r_.getu(st, "start", "lat_deg", f.lat_rad, kDegToRad);
+      f.lon_rad = r_.getu(st, "start", "lon_deg", f.lon_rad, kDegToRad);
+      f.h_m = r_.get(st, "start", "h_m", f.h_m);
+      f.heading_rad = r_.getu(st, "start", "heading_deg", f.heading_rad, kDegToRad);
+      f.speed_mps = r_.get(st, "start", "speed_mps", f.speed_mps);
     }
     if (const YAML::Node fl = root["flight"]) {
-      check_keys(fl, "flight", {"angle_of_attack_deg", "segments"});
-      s.flight.angle_of_attack_rad = getu(fl, "flight", "angle_of_attack_deg", s.flight.angle_of_attack_rad, kDegToRad);
+      r_.check_keys(fl, "flight", {"angle_of_attack_deg", "segments"});
+      s.flight.angle_of_attack_rad =
+          r_.getu(fl, "flight", "angle_of_attack_deg", s.flight.angle_of_attack_rad, kDegToRad);
       if (const YAML::Node segs = fl["segments"]) {
-        if (!segs.IsSequence() || segs.size() == 0) fail(segs, "flight.segments", "expected a non-empty list");
+        if (!segs.IsSequence() || segs.size() == 0) r_.fail(segs, "flight.segments", "expected a non-empty list");
         s.flight.segments.clear();
         for (std::size_t i = 0; i < segs.size(); ++i)
           s.flight.segments.push_back(segment(segs[i], fmt::format("flight.segments[{}]", i)));
       }
     }
+    s.mins = MinsSpec{};
+    s.mins.rate_hz = s.installation.mins.rate_hz;
     if (const YAML::Node m = root["mins"]) {
-      check_keys(m, "mins", {"rate_hz", "imu_output", "errors"});
-      s.mins.rate_hz = get(m, "mins", "rate_hz", s.mins.rate_hz);
-      s.mins.imu_output = get_bool(m, "mins", "imu_output", s.mins.imu_output);
+      r_.check_keys(m, "mins", {"imu_output", "errors"});
+      s.mins.imu_output = r_.get_bool(m, "mins", "imu_output", s.mins.imu_output);
       if (const YAML::Node e = m["errors"]) {
         const std::string q = "mins.errors";
-        check_keys(e, q,
-                   {"attitude_bias_deg", "attitude_noise_deg", "velocity_bias_mps", "velocity_noise_mps",
-                    "position_noise_m", "rate_noise_dps", "accel_noise_ug"});
+        r_.check_keys(e, q,
+                      {"attitude_bias_deg", "attitude_noise_deg", "velocity_bias_mps", "velocity_noise_mps",
+                       "position_noise_m", "rate_noise_dps", "accel_noise_ug"});
         MinsErrors& x = s.mins.errors;
-        x.attitude_bias_rad = get3u(e, q, "attitude_bias_deg", x.attitude_bias_rad, kDegToRad);
-        x.attitude_noise_rad = getu(e, q, "attitude_noise_deg", x.attitude_noise_rad, kDegToRad);
-        x.velocity_bias_mps = get3(e, q, "velocity_bias_mps", x.velocity_bias_mps);
-        x.velocity_noise_mps = get(e, q, "velocity_noise_mps", x.velocity_noise_mps);
-        x.position_noise_m = get(e, q, "position_noise_m", x.position_noise_m);
-        x.rate_noise_radps = getu(e, q, "rate_noise_dps", x.rate_noise_radps, kDegToRad);
-        x.accel_noise_mps2 = getu(e, q, "accel_noise_ug", x.accel_noise_mps2, kMicroG_mps2);
+        x.attitude_bias_rad = r_.get3u(e, q, "attitude_bias_deg", x.attitude_bias_rad, kDegToRad);
+        x.attitude_noise_rad = r_.getu(e, q, "attitude_noise_deg", x.attitude_noise_rad, kDegToRad);
+        x.velocity_bias_mps = r_.get3(e, q, "velocity_bias_mps", x.velocity_bias_mps);
+        x.velocity_noise_mps = r_.get(e, q, "velocity_noise_mps", x.velocity_noise_mps);
+        x.position_noise_m = r_.get(e, q, "position_noise_m", x.position_noise_m);
+        x.rate_noise_radps = r_.getu(e, q, "rate_noise_dps", x.rate_noise_radps, kDegToRad);
+        x.accel_noise_mps2 = r_.getu(e, q, "accel_noise_ug", x.accel_noise_mps2, kMicroG_mps2);
       }
     }
-    if (const YAML::Node sl = root["simu"]) {
-      if (!sl.IsSequence()) fail(sl, "simu", "expected a list of SIMU stations ([] for none)");
-      s.simu.clear();
-      for (std::size_t i = 0; i < sl.size(); ++i) s.simu.push_back(simu(sl[i], fmt::format("simu[{}]", i), i));
+    if (const YAML::Node tl = root["truth"]) {
+      if (!tl.IsSequence()) r_.fail(tl, "truth", "expected a list of station truths ([] for none)");
+      truths.clear();
+      std::set<std::uint32_t> seen;
+      for (std::size_t i = 0; i < tl.size(); ++i) {
+        const std::string p = fmt::format("truth[{}]", i);
+        truths.push_back(truth(tl[i], p, s.installation));
+        if (!seen.insert(truths.back().sensor_id).second)
+          r_.fail(tl[i]["sensor_id"], p + ".sensor_id", "a second truth for the same station");
+      }
+    }
+    s.simu.clear();
+    for (const config::StationSpec& st : s.installation.stations) {
+      const StationTruth* t = nullptr;
+      for (const StationTruth& x : truths)
+        if (x.sensor_id == st.sensor_id) t = &x;
+      s.simu.push_back(resolve_station(st, t));
     }
     return s;
   }
 
  private:
-  std::string source_;
+  const YamlReader& r_;
 };
 
 }  // namespace
 
 Scenario parse_scenario(const std::string& yaml_text, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    throw Error(fmt::format("{}:{}:{}: YAML syntax error: {}", source, e.mark.line + 1, e.mark.column + 1, e.msg));
-  }
-  Scenario s = Reader(source).scenario(root);
+  const YAML::Node root = YamlReader::load(yaml_text, source);
+  const YamlReader r(source);
+  Scenario s = Reader(r).scenario(root);
   s.validate();
   return s;
 }
 
 Scenario load_scenario(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(fmt::format("{}: cannot open scenario file", path));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw Error(fmt::format("{}: read error", path));
-  return parse_scenario(ss.str(), path);
+  return parse_scenario(config::detail::read_text_file(path, "scenario file"), path);
 }
 
 // ---- YAML writing ------------------------------------------------------------------------------------
@@ -473,6 +421,8 @@ std::string scenario_to_yaml(const Scenario& s) {
   e << YAML::BeginMap;
   e << YAML::Key << "name" << YAML::Value << s.name;
   e << YAML::Key << "seed" << YAML::Value << s.seed;
+  e << YAML::Key << "installation" << YAML::Value;
+  config::detail::emit_installation(e, s.installation);
   const FlightStart& f = s.flight.start;
   e << YAML::Key << "start" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "time_s" << YAML::Value << f.time_s;
@@ -521,7 +471,6 @@ std::string scenario_to_yaml(const Scenario& s) {
   e << YAML::EndSeq << YAML::EndMap;
   const MinsErrors& me = s.mins.errors;
   e << YAML::Key << "mins" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "rate_hz" << YAML::Value << s.mins.rate_hz;
   e << YAML::Key << "imu_output" << YAML::Value << s.mins.imu_output;
   e << YAML::Key << "errors" << YAML::Value << YAML::BeginMap;
   emit3(e, "attitude_bias_deg", me.attitude_bias_rad, kDegToRad);
@@ -532,19 +481,14 @@ std::string scenario_to_yaml(const Scenario& s) {
   e << YAML::Key << "rate_noise_dps" << YAML::Value << me.rate_noise_radps / kDegToRad;
   e << YAML::Key << "accel_noise_ug" << YAML::Value << me.accel_noise_mps2 / kMicroG_mps2;
   e << YAML::EndMap << YAML::EndMap;
-  e << YAML::Key << "simu" << YAML::Value << YAML::BeginSeq;
+  e << YAML::Key << "truth" << YAML::Value << YAML::BeginSeq;
   for (const SimuSpec& u : s.simu) {
     e << YAML::BeginMap;
     e << YAML::Key << "sensor_id" << YAML::Value << u.sensor_id;
-    e << YAML::Key << "name" << YAML::Value << u.name;
-    e << YAML::Key << "rate_hz" << YAML::Value << u.rate_hz;
     e << YAML::Key << "time_offset_s" << YAML::Value << u.time_offset_s;
-    emit3(e, "lever_arm_m", u.lever_arm_m);
-    emit3(e, "lever_arm_error_m", u.lever_arm_error_m);
-    e << YAML::Key << "lever_arm_error_sigma_m" << YAML::Value << u.lever_arm_error_sigma_m;
-    emit3(e, "mounting_rpy_deg", u.mounting_rpy_rad, kDegToRad);
-    emit3(e, "misalignment_deg", u.misalignment_rad, kDegToRad);
-    e << YAML::Key << "misalignment_sigma_deg" << YAML::Value << u.misalignment_sigma_rad / kDegToRad;
+    // A part with a random share is drawn from the installation's tolerance: only fixed ones are written.
+    if (u.misalignment_sigma_rad.isZero()) emit3(e, "misalignment_deg", u.misalignment_rad, kDegToRad);
+    if (u.lever_arm_error_sigma_m.isZero()) emit3(e, "lever_arm_error_m", u.lever_arm_error_m);
     const SensorSpec& ss = u.sensors;
     e << YAML::Key << "sensors" << YAML::Value << YAML::BeginMap;
     e << YAML::Key << "accel_bias_ug" << YAML::Value << ss.accel_bias_sigma_mps2 / kMicroG_mps2;
@@ -558,26 +502,11 @@ std::string scenario_to_yaml(const Scenario& s) {
     e << YAML::Key << "accel_quantum_mps" << YAML::Value << ss.accel_quantum_mps;
     e << YAML::Key << "gyro_quantum_rad" << YAML::Value << ss.gyro_quantum_rad;
     e << YAML::EndMap;
-    const FlexureSpec& fx = u.flexure;
-    e << YAML::Key << "flexure" << YAML::Value << YAML::BeginMap;
-    emit3(e, "angular_sigma_arcmin", fx.angular_sigma_rad, kArcminToRad);
-    emit3(e, "angular_tau_s", fx.angular_tau_s);
-    emit3(e, "linear_sigma_m", fx.linear_sigma_m);
-    emit3(e, "linear_tau_s", fx.linear_tau_s);
-    e << YAML::EndMap;
-    e << YAML::Key << "vibration" << YAML::Value << YAML::BeginMap;
-    for (int kind = 0; kind < 2; ++kind) {
-      const bool angular = kind == 0;
-      e << YAML::Key << (angular ? "angular" : "linear") << YAML::Value << YAML::BeginSeq;
-      for (const VibrationMode& m : angular ? u.vibration.angular : u.vibration.linear) {
-        e << YAML::Flow << YAML::BeginMap;
-        e << YAML::Key << "frequency_hz" << YAML::Value << m.frequency_hz;
-        e << YAML::Key << "damping" << YAML::Value << m.damping;
-        emit3(e, angular ? "sigma_arcmin" : "sigma_mg", m.sigma, angular ? kArcminToRad : kMilliG_mps2);
-        e << YAML::EndMap;
-      }
-      e << YAML::EndSeq;
-    }
+    e << YAML::Key << "structure" << YAML::Value << YAML::BeginMap;
+    e << YAML::Key << "model" << YAML::Value << (u.flexure.rigid() ? "rigid" : "flexible");
+    if (!u.flexure.rigid()) config::detail::emit_flexure_keys(e, u.flexure);
+    e << YAML::Key << "vibration" << YAML::Value;
+    config::detail::emit_vibration(e, u.vibration);
     e << YAML::EndMap;
     e << YAML::EndMap;
   }

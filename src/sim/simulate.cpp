@@ -8,8 +8,8 @@
 
 #include "tadds/core/earth.hpp"
 #include "tadds/core/error.hpp"
+#include "tadds/core/markov.hpp"
 #include "tadds/core/rotations.hpp"
-#include "tadds/sim/markov.hpp"
 #include "tadds/sim/random.hpp"
 
 namespace tadds::sim {
@@ -88,6 +88,7 @@ SimuModel::At SimuModel::interp(double t) const {
 
 namespace {
 
+using core::GaussMarkov;
 using detail::SimuModel;
 
 // Random stream ids (sim/random.hpp: stream_seed(seed, owner, process)).
@@ -159,11 +160,11 @@ void build_model(const SimuSpec& spec, double duration_s, std::uint64_t seed, Si
   }
   {
     Rng r = stream(seed, owner, kMisalignment);
-    m.zeta_stat = spec.misalignment_rad + spec.misalignment_sigma_rad * r.normal3();
+    m.zeta_stat = spec.misalignment_rad + spec.misalignment_sigma_rad.cwiseProduct(r.normal3());
   }
   {
     Rng r = stream(seed, owner, kLeverArm);
-    m.dlever_stat = spec.lever_arm_error_m + spec.lever_arm_error_sigma_m * r.normal3();
+    m.dlever_stat = spec.lever_arm_error_m + spec.lever_arm_error_sigma_m.cwiseProduct(r.normal3());
   }
   m.step = 1.0 / spec.rate_hz;
   m.t0 = spec.time_offset_s;

@@ -1,4 +1,3 @@
-# study module of tadds_core: filter tuning from a scenario, the Monte Carlo study.
+# study module of tadds_core: the Monte Carlo study.
 target_sources(tadds_core PRIVATE
-  montecarlo.cpp
-  tuning.cpp)
+  montecarlo.cpp)

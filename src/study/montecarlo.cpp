@@ -7,11 +7,11 @@
 #include <mutex>
 #include <thread>
 
+#include "tadds/config/calibration.hpp"
 #include "tadds/core/error.hpp"
 #include "tadds/core/rotations.hpp"
 #include "tadds/filter/stats.hpp"
 #include "tadds/sim/simulate.hpp"
-#include "tadds/study/tuning.hpp"
 
 namespace tadds::study {
 
@@ -19,13 +19,45 @@ namespace {
 
 using core::Vec3;
 
-void run_variant(const MonteCarloConfig& cfg, const VariantSpec& v, const sim::SimResult& sr, RunSeries& out) {
-  pipeline::AlignerConfig ac = aligner_config_for(cfg.scenario, cfg.station, v.variant, v.model, v.denoise, v.tuning);
+config::StationSpec station_of(const MonteCarloConfig& cfg, const VariantSpec& v) {
+  config::StationSpec st = cfg.scenario.installation.station(cfg.scenario.simu[cfg.station].sensor_id);
+  st.filter.model = v.name;
+  if (v.denoise) st.filter.denoise = v.denoise;
+  if (cfg.settings) cfg.settings(st.filter);
+  return st;
+}
+
+/// The warm start of a run: the same aircraft (its true static mounting and lever-arm error, as
+/// drawn for the run) flown before with other sensor errors, noise and flexure (another seed),
+/// aligned cold by the same variant; its final estimate as a calibration, inflated.
+config::StationPrior previous_flight_prior(const MonteCarloConfig& cfg, const VariantSpec& v, std::uint64_t seed,
+                                           const sim::SimResult& measured, sim::SimResult& scratch) {
+  sim::Scenario prev = cfg.scenario;
+  sim::SimuSpec& truth = prev.simu[cfg.station];
+  truth.misalignment_rad = measured.simu[cfg.station].zeta_stat_rad;
+  truth.misalignment_sigma_rad.setZero();
+  truth.lever_arm_error_m = measured.simu[cfg.station].dlever_stat_m;
+  truth.lever_arm_error_sigma_m.setZero();
+  sim::SimOptions opt;
+  opt.simu_truth = false;
+  opt.imu_ideal = false;
+  sim::simulate(prev, seed + 0x9E3779B97F4A7C15ULL, scratch, opt);  // another flight: another seed
+  const config::StationSpec st = station_of(cfg, v);
+  pipeline::Aligner a(config::aligner_config(st, cfg.scenario.installation.mins));
+  pipeline::run_offline(a, scratch.mins, scratch.simu[cfg.station].imu);
+  const config::StationCalibration cal = config::calibration_of(a.estimate(), st, v.name, 0.0);
+  return config::warm_start_prior(cal, st, cfg.warm_start_inflation);
+}
+
+void run_variant(const MonteCarloConfig& cfg, const VariantSpec& v, const sim::SimResult& sr, RunSeries& out,
+                 const config::StationPrior* prior) {
+  const config::StationSpec st = station_of(cfg, v);
+  pipeline::AlignerConfig ac = config::aligner_config(st, cfg.scenario.installation.mins, prior);
   ac.output_rate_hz = cfg.eval_rate_hz;
   if (cfg.customize) cfg.customize(ac);
   const core::TimeNs grid = static_cast<core::TimeNs>(std::llround(1e9 / cfg.eval_rate_hz));
   const core::TimeNs t0 = sr.trajectory->start_ns();
-  const pipeline::StateModel model = pipeline::resolve_state_model(v.variant, v.model);
+  const pipeline::StateModel model = pipeline::resolve_state_model(ac.variant, ac.model);
   const bool has_zeta = model != pipeline::StateModel::kV15;
   pipeline::Aligner a(ac);
   if (cfg.record_innovations) {
@@ -45,8 +77,9 @@ void run_variant(const MonteCarloConfig& cfg, const VariantSpec& v, const sim::S
     out.phi_err.push_back(phi);
     out.phi_sig.push_back(e.phi_sigma_rad);
     out.zeta_err.push_back(zeta_true - e.zeta_rad);
-    out.zeta_stat_err.push_back(tr.zeta_stat_rad - e.zeta_rad);
+    out.zeta_stat_err.push_back(tr.zeta_stat_rad - e.zeta_stat_rad);
     out.zeta_sig.push_back(e.zeta_sigma_rad);
+    out.zeta_stat_sig.push_back(e.zeta_stat_sigma_rad);
     out.gyro_err.push_back(tr.gyro_bias_radps - e.gyro_bias_b_radps);
     out.gyro_sig.push_back(e.gyro_bias_sigma_b_radps);
     out.accel_err.push_back(tr.accel_bias_mps2 - e.accel_bias_b_mps2);
@@ -75,30 +108,16 @@ void run_variant(const MonteCarloConfig& cfg, const VariantSpec& v, const sim::S
 
 }  // namespace
 
+void paper_rates(config::FilterSettings& f) {
+  f.vel_rate_hz = 1.0;
+  f.att_rate_hz = 20.0;
+  f.propagation_step_s = 0.0;
+}
+
 VariantSpec variant_spec(const std::string& name) {
+  config::model_choice(name);  // throws listing the names
   VariantSpec v;
   v.name = name;
-  if (name == "vatt-rw") {
-    v.variant = filter::Variant::kVAtt;
-    v.tuning.flex = FlexModel::kRandomWalk;
-    return v;
-  }
-  if (name == "vatt24") {  // V&ATT with the second-order flexure model
-    v.variant = filter::Variant::kVAtt;
-    v.model = pipeline::StateModel::kVAtt24;
-    return v;
-  }
-  if (name == "vatt30") {  // V&ATT with the wing model: both flexures as states
-    v.variant = filter::Variant::kVAtt;
-    v.model = pipeline::StateModel::kVAtt30;
-    return v;
-  }
-  if (name == "vatt18") {  // the wavelet variant's 18-state model on raw (not denoised) data
-    v.variant = filter::Variant::kVAttWavelet;
-    v.denoise = pipeline::DenoiseMode::kOff;
-    return v;
-  }
-  v.variant = filter::parse_variant(name.c_str());
   return v;
 }
 
@@ -121,7 +140,7 @@ MonteCarloResult run_monte_carlo(const MonteCarloConfig& cfg) {
   std::mutex mu;
   std::exception_ptr failure;
   const auto worker = [&] {
-    sim::SimResult scratch;  // reused: avoids re-faulting the big vectors per run
+    sim::SimResult scratch, previous;  // reused: avoids re-faulting the big vectors per run
     sim::SimOptions opt;
     opt.simu_truth = false;  // truth is taken where it is needed (simu_truth_at)
     opt.imu_ideal = false;
@@ -130,8 +149,15 @@ MonteCarloResult run_monte_carlo(const MonteCarloConfig& cfg) {
       if (r >= cfg.runs) return;
       try {
         sim::simulate(cfg.scenario, cfg.first_seed + r, scratch, opt);
-        for (std::size_t v = 0; v < cfg.variants.size(); ++v)
-          run_variant(cfg, cfg.variants[v], scratch, res.runs[v][r]);
+        for (std::size_t v = 0; v < cfg.variants.size(); ++v) {
+          if (cfg.warm_start) {
+            const config::StationPrior p =
+                previous_flight_prior(cfg, cfg.variants[v], cfg.first_seed + r, scratch, previous);
+            run_variant(cfg, cfg.variants[v], scratch, res.runs[v][r], &p);
+          } else {
+            run_variant(cfg, cfg.variants[v], scratch, res.runs[v][r], nullptr);
+          }
+        }
       } catch (...) {
         std::lock_guard<std::mutex> lk(mu);
         if (!failure) failure = std::current_exception();
@@ -180,8 +206,9 @@ const std::vector<Eigen::Vector3d>& pick_sig(const RunSeries& s, Quantity q) {
     case Quantity::kPhi:
       return s.phi_sig;
     case Quantity::kZeta:
-    case Quantity::kZetaStat:
       return s.zeta_sig;
+    case Quantity::kZetaStat:
+      return s.zeta_stat_sig;
     case Quantity::kGyroBias:
       return s.gyro_sig;
     case Quantity::kAccelBias:

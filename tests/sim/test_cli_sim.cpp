@@ -139,11 +139,11 @@ TEST(CliNavigate, ReproducesTheSimulatedTruth) {
 TEST(CliSimNav, BadInputFailsWithFileAndLine) {
   const Cleanup cleanup;
   const fs::path d = tmp_dir();
-  { std::ofstream(d / "bad.yaml") << "name: x\nsimu:\n  - sensor_id: 1\n    gyro_bias_dph: 1\n"; }
+  { std::ofstream(d / "bad.yaml") << "name: x\ntruth:\n  - sensor_id: 1\n    gyro_bias_dph: 1\n"; }
   CliRun r = run_cli("simulate --scenario " + (d / "bad.yaml").string() + " --out " + (d / "o").string());
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("bad.yaml:4:"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("simu[0].gyro_bias_dph"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("truth[0].gyro_bias_dph"), std::string::npos) << r.err;
   {
     std::ofstream(d / "bad_imu.csv") << "t_s,dt_s,dtheta_x_rad,dtheta_y_rad,dtheta_z_rad,dv_x_mps,dv_y_mps,dv_z_mps\n"
                                      << "0.01,0.01,0,0,0,0,0,-0.098\n0.02,0.01,0,abc,0,0,0,-0.098\n";

@@ -90,44 +90,90 @@ TEST(Scenario, AllExamplesLoadAndRun) {
   ASSERT_EQ(two.simu.size(), 2u);
   EXPECT_EQ(two.simu[1].sensor_id, 2u);
   EXPECT_DOUBLE_EQ(two.simu[1].rate_hz, 100.0);
+  EXPECT_DOUBLE_EQ(two.simu[1].time_offset_s, 0.0037);
+  EXPECT_EQ(two.installation.stations[1].name, "left_tip");
 }
 
-TEST(Scenario, UnitsAreConvertedToSI) {
+TEST(Scenario, TruthFollowsTheInstallationUnlessFixed) {
   const Scenario s = parse_scenario(R"(
 start: {lat_deg: 30, speed_mps: 150}
-simu:
+installation:
+  stations:
+    - sensor_id: 4
+      rate_hz: 200
+      lever_arm_m: [1, 2, 3]
+      lever_arm_sigma_m: [0.01, 0.02, 0.03]
+      mounting_rpy_deg: [0, 0, 90]
+      mounting_sigma_arcmin: 20
+      grade: {accel_bias_ug: 100, accel_noise_ug_rthz: 40, gyro_bias_dph: 2, gyro_noise_dph_rthz: 2}
+      structure: {model: rigid, vibration: {linear: [{frequency_hz: 9, sigma_mg: 5}]}}
+truth:
   - sensor_id: 4
-    sensors: {gyro_bias_dph: 2, accel_noise_ug_rthz: 10, gyro_bias_value_dph: [1, -1, 0.5], accel_scale_factor_ppm: 50}
-    flexure: {angular_sigma_arcmin: [1, 2, 3], linear_tau_s: 2}
-    vibration: {linear: [{frequency_hz: 9, sigma_mg: 5}]}
+    misalignment_deg: [0.1, 0.2, 0.3]
+    sensors: {gyro_bias_value_dph: [1, -1, 0.5], accel_noise_ug_rthz: 10, accel_scale_factor_ppm: 50}
+    structure: {model: flexible, angular_flexure_sigma_arcmin: [1, 2, 3], angular_flexure_tau_s: 0.5,
+                linear_flexure_sigma_m: 0.002, linear_flexure_tau_s: 2}
 )",
                                     "inline");
   EXPECT_DOUBLE_EQ(s.flight.start.lat_rad, 30.0 * units::kDegToRad);
   EXPECT_DOUBLE_EQ(s.flight.start.speed_mps, 150.0);
+  ASSERT_EQ(s.installation.stations.size(), 1u);
   const SimuSpec& u = s.simu[0];
-  EXPECT_DOUBLE_EQ(u.sensors.gyro_bias_sigma_radps, 2.0 * units::kDegPerHour_radps);
-  EXPECT_DOUBLE_EQ(u.sensors.accel_noise_mps2_rthz, 10.0 * units::kMicroG_mps2);
+  EXPECT_EQ(u.sensor_id, 4u);
+  // fixed by the truth
+  EXPECT_EQ(u.misalignment_rad, core::Vec3(0.1, 0.2, 0.3) * units::kDegToRad);
+  EXPECT_EQ(u.misalignment_sigma_rad, core::Vec3::Zero());
   ASSERT_TRUE(u.sensors.gyro_bias_radps.has_value());
   EXPECT_DOUBLE_EQ(u.sensors.gyro_bias_radps->y(), -units::kDegPerHour_radps);
+  EXPECT_DOUBLE_EQ(u.sensors.accel_noise_mps2_rthz, 10.0 * units::kMicroG_mps2);
   EXPECT_DOUBLE_EQ(u.sensors.accel_scale_sigma, 50e-6);
   EXPECT_DOUBLE_EQ(u.flexure.angular_sigma_rad.z(), 3.0 * units::kArcminToRad);
   EXPECT_DOUBLE_EQ(u.flexure.linear_tau_s.y(), 2.0);
-  ASSERT_EQ(u.vibration.linear.size(), 1u);
+  // from the installation: tolerances become the random parts, the grade the error levels
+  EXPECT_EQ(u.lever_arm_error_m, core::Vec3::Zero());
+  EXPECT_EQ(u.lever_arm_error_sigma_m, core::Vec3(0.01, 0.02, 0.03));
+  EXPECT_DOUBLE_EQ(u.sensors.gyro_bias_sigma_radps, 2.0 * units::kDegPerHour_radps);
+  EXPECT_DOUBLE_EQ(u.sensors.accel_bias_sigma_mps2, 100.0 * units::kMicroG_mps2);
+  ASSERT_EQ(u.vibration.linear.size(), 1u);  // the truth's structure keeps the installation's vibration
   EXPECT_DOUBLE_EQ(u.vibration.linear[0].sigma.x(), 5e-3 * units::kG0_mps2);
-  EXPECT_DOUBLE_EQ(u.vibration.linear[0].damping, 0.1);
-  // Omitted keys are the defaults (bit for bit), here the paper's accelerometer bias.
-  EXPECT_EQ(u.sensors.accel_bias_sigma_mps2, default_simu().sensors.accel_bias_sigma_mps2);
-  EXPECT_EQ(u.lever_arm_m, default_simu().lever_arm_m);
+  // the filter's installation is untouched by the truth
+  EXPECT_TRUE(s.installation.stations[0].flexure.rigid());
+  EXPECT_NEAR(s.installation.stations[0].mounting_sigma_rad.x(), units::arcmin(20), 1e-15);
+  // without a truth entry everything is drawn from the installation
+  const Scenario d = parse_scenario("installation: ../aircraft/four_station.yaml\n", kExamples + "inline.yaml");
+  ASSERT_EQ(d.simu.size(), 4u);
+  EXPECT_EQ(d.simu[2].misalignment_rad, core::Vec3::Zero());
+  EXPECT_NEAR(d.simu[2].misalignment_sigma_rad.x(), units::deg(1.0), 1e-15);
+  EXPECT_EQ(d.mins.rate_hz, d.installation.mins.rate_hz);
   // An empty file is the default scenario.
   EXPECT_EQ(scenario_to_yaml(parse_scenario("", "x")), scenario_to_yaml([] {
-              Scenario d = default_scenario();
-              d.source = "x";
-              return d;
+              Scenario x = default_scenario();
+              x.source = "x";
+              return x;
             }()));
 }
 
+TEST(Scenario, DrawnTruthIsWithinTheTolerances) {
+  // Over many seeds, ζ_stat and δr drawn for an unfixed station have the installation's 1σ.
+  Scenario sc = load_scenario(kExamples + "four_stations.yaml");
+  SimOptions lean;
+  lean.simu_truth = false;
+  lean.imu_ideal = false;
+  sc.flight.segments = {sc.flight.segments.front()};  // only the constants matter here
+  sc.flight.segments.front().duration_s = 1.0;
+  double z2 = 0, r2 = 0;
+  const int n = 150;
+  for (int seed = 1; seed <= n; ++seed) {
+    const SimResult r = simulate(sc, static_cast<std::uint64_t>(seed), lean);
+    z2 += r.simu[2].zeta_stat_rad.squaredNorm() / 3.0;
+    r2 += r.simu[2].dlever_stat_m.squaredNorm() / 3.0;
+  }
+  EXPECT_NEAR(std::sqrt(z2 / n), units::deg(1.0), 0.1 * units::deg(1.0));  // 450 draws: ±3.3 % 1σ
+  EXPECT_NEAR(std::sqrt(r2 / n), 0.02, 0.1 * 0.02);
+}
+
 TEST(Scenario, YamlRoundTrip) {
-  for (const char* f : {"c_manoeuvre.yaml", "two_stations.yaml", "s_weave_climb.yaml"}) {
+  for (const char* f : {"c_manoeuvre.yaml", "two_stations.yaml", "s_weave_climb.yaml", "four_stations.yaml"}) {
     const Scenario a = load_scenario(kExamples + f);
     const std::string y = scenario_to_yaml(a);
     const Scenario b = parse_scenario(y, "roundtrip");
@@ -144,10 +190,30 @@ TEST(Scenario, ErrorsNameFileLineAndKey) {
   EXPECT_NE(e.find("unknown key 'speeed_mps'"), std::string::npos) << e;
   EXPECT_NE(e.find("speed_mps"), std::string::npos) << e;  // lists the allowed keys
 
-  e = error_of("simu:\n  - sensor_id: 1\n    sensors:\n      gyro_bias_dph: lots\n");
+  e = error_of("truth:\n  - sensor_id: 1\n    sensors:\n      gyro_bias_dph: lots\n");
   EXPECT_NE(e.find("test.yaml:4:"), std::string::npos) << e;
-  EXPECT_NE(e.find("simu[0].sensors.gyro_bias_dph"), std::string::npos) << e;
+  EXPECT_NE(e.find("truth[0].sensors.gyro_bias_dph"), std::string::npos) << e;
   EXPECT_NE(e.find("not a number"), std::string::npos) << e;
+
+  e = error_of("truth:\n  - sensor_id: 5\n");
+  EXPECT_NE(e.find("test.yaml:2:16: truth[0].sensor_id: the installation built-in default_installation() has no "
+                   "station 5 (it has sensor_id 1)"),
+            std::string::npos)
+      << e;
+
+  e = error_of("truth:\n  - {sensor_id: 1}\n  - {sensor_id: 1}\n");
+  EXPECT_NE(e.find("truth[1].sensor_id: a second truth for the same station"), std::string::npos) << e;
+
+  e = error_of("simu:\n  - {sensor_id: 1}\n");
+  EXPECT_NE(e.find("unknown key 'simu'"), std::string::npos) << e;  // the stations are the installation's
+
+  e = error_of("installation: no_such_aircraft.yaml\n");
+  EXPECT_NE(e.find("test.yaml:1:15: installation: no_such_aircraft.yaml: cannot open installation file"),
+            std::string::npos)
+      << e;
+
+  e = error_of("installation:\n  stations:\n    - {sensor_id: 1}\n");
+  EXPECT_NE(e.find("test.yaml:3:7: installation.stations[0]: missing key"), std::string::npos) << e;
 
   e = error_of("flight:\n  segments:\n    - {type: loop, duration_s: 3}\n");
   EXPECT_NE(e.find("flight.segments[0].type"), std::string::npos) << e;
@@ -159,8 +225,8 @@ TEST(Scenario, ErrorsNameFileLineAndKey) {
   e = error_of("flight:\n  segments:\n    - {type: straight, duration_s: 10, roll_s: 3}\n");
   EXPECT_NE(e.find("unknown key 'roll_s'"), std::string::npos) << e;
 
-  e = error_of("simu:\n  - lever_arm_m: [1, 2]\n");
-  EXPECT_NE(e.find("simu[0].lever_arm_m"), std::string::npos) << e;
+  e = error_of("truth:\n  - {sensor_id: 1, lever_arm_error_m: [1, 2]}\n");
+  EXPECT_NE(e.find("truth[0].lever_arm_error_m"), std::string::npos) << e;
   EXPECT_NE(e.find("[x, y, z]"), std::string::npos) << e;
 
   e = error_of("start: {lat_deg: .nan}\n");
@@ -174,9 +240,6 @@ TEST(Scenario, ErrorsNameFileLineAndKey) {
   EXPECT_NE(e.find("seed"), std::string::npos) << e;
 
   // Semantic errors after parsing name the scenario and the field.
-  e = error_of("simu:\n  - {sensor_id: 3}\n  - {sensor_id: 3}\n");
-  EXPECT_NE(e.find("test.yaml"), std::string::npos) << e;
-  EXPECT_NE(e.find("sensor_id is not unique"), std::string::npos) << e;
   e = error_of("flight:\n  segments:\n    - {type: turn, turn_rate_dps: 20, duration_s: 30}\n");
   EXPECT_NE(e.find("segment 0 (turn)"), std::string::npos) << e;
   EXPECT_NE(e.find("bank angle"), std::string::npos) << e;

@@ -7,14 +7,17 @@
 #include <cstdio>
 #include <vector>
 
+#include "tadds/core/markov.hpp"
 #include "tadds/core/units.hpp"
-#include "tadds/sim/markov.hpp"
 #include "tadds/sim/random.hpp"
 #include "tadds/sim/simulate.hpp"
 
 using namespace tadds;
 using namespace tadds::sim;
+using core::GaussMarkov;
+using core::MatN;
 using core::Vec3;
+using core::VecN;
 
 namespace {
 
@@ -222,8 +225,9 @@ TEST(SimStatistics, BiasDrawsHaveTheConfiguredSpread) {
   s.flexure.angular_sigma_rad.setZero();
   s.flexure.linear_sigma_m.setZero();
   s.vibration = {};
-  s.misalignment_sigma_rad = units::deg(0.2);
-  s.lever_arm_error_sigma_m = 0.03;
+  s.misalignment_rad.setZero();
+  s.misalignment_sigma_rad = Vec3::Constant(units::deg(0.2));
+  s.lever_arm_error_sigma_m = Vec3::Constant(0.03);
   s.sensors.gyro_scale_sigma = 300e-6;
   double sg = 0, sa = 0, sz = 0, sr = 0, ss = 0;
   const int runs = 300;

@@ -60,20 +60,21 @@ Worst consistency(const SimuStream& s, const std::vector<core::ImuIncrement>& im
 
 Scenario two_station_scenario() {
   Scenario sc = default_scenario();
-  SimuSpec b = default_simu();
+  config::StationSpec b = config::default_station();
   b.sensor_id = 7;
   b.name = "left_tip";
   b.rate_hz = 100.0;
-  b.time_offset_s = 0.0037;
-  b.lever_arm_m = Vec3(-3.0, -7.5, 0.3);
+  b.lever_arm_a_m = Vec3(-3.0, -7.5, 0.3);
   b.mounting_rpy_rad = Vec3(deg(180.0), deg(2.0), deg(-90.0));
-  b.lever_arm_error_sigma_m = 0.05;
-  b.misalignment_sigma_rad = deg(0.3);
+  b.lever_arm_sigma_a_m = Vec3::Constant(0.05);
+  b.mounting_sigma_rad = Vec3::Constant(deg(0.3));
   b.flexure.angular_sigma_rad = Vec3::Constant(units::arcmin(6.0));
   b.flexure.angular_tau_s = Vec3(0.4, 1.0, 2.0);
   b.vibration.angular.resize(1);
   b.vibration.linear.resize(1);
-  sc.simu.push_back(b);
+  StationTruth t;
+  t.time_offset_s = 0.0037;
+  add_station(sc, b, t);
   return sc;
 }
 
@@ -140,6 +141,7 @@ TEST(Simulate, MinsIsErrorFreeTruthByDefault) {
 TEST(Simulate, MinsErrorsWhenConfigured) {
   Scenario sc = default_scenario();
   sc.simu.clear();
+  sc.installation.stations.clear();
   sc.mins.errors.attitude_bias_rad = Vec3(1e-3, -2e-3, 3e-3);
   sc.mins.errors.velocity_noise_mps = 0.1;
   const SimResult r = simulate(sc, 3);
@@ -177,6 +179,8 @@ TEST(Simulate, LeverArmKinematics) {
   Scenario sc = default_scenario();
   SimuSpec& s = sc.simu[0];
   s.misalignment_rad.setZero();
+  s.misalignment_sigma_rad.setZero();
+  s.lever_arm_error_sigma_m.setZero();  // the true lever arm is the nominal one
   s.flexure.angular_sigma_rad.setZero();
   s.flexure.linear_sigma_m.setZero();
   s.vibration = {};
@@ -315,7 +319,7 @@ TEST(Simulate, IndependentStreams) {
 
 TEST(Simulate, BadScenariosAreErrors) {
   Scenario sc = default_scenario();
-  sc.simu.push_back(default_simu());  // duplicate sensor_id 1
+  add_station(sc, config::default_station(), {});  // duplicate sensor_id 1
   try {
     simulate(sc, 1);
     FAIL();

@@ -1,2 +1,2 @@
-# Tests of the study module (tuning, Monte Carlo): they run the simulator and the Aligner.
-tadds_add_test(NAME test_study SOURCES test_tuning.cpp test_montecarlo.cpp LIBS tadds_core LABELS study)
+# Tests of the study module (Monte Carlo): they run the simulator and the Aligner.
+tadds_add_test(NAME test_study SOURCES test_montecarlo.cpp LIBS tadds_core LABELS study)

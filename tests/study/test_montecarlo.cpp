@@ -17,28 +17,29 @@ using units::to_arcmin;
 
 namespace {
 
+/// A rigid mount, known as such: no flexure and no vibration in the truth and in the installation.
 void no_flexure_no_vibration(sim::Scenario& sc) {
   for (auto& s : sc.simu) {
-    s.flexure.angular_sigma_rad.setZero();
-    s.flexure.linear_sigma_m.setZero();
-    s.vibration.angular.clear();
-    s.vibration.linear.clear();
+    s.flexure = config::FlexureSpec::none();
+    s.vibration = {};
+  }
+  for (auto& s : sc.installation.stations) {
+    s.flexure = config::FlexureSpec::none();
+    s.vibration = {};
   }
 }
 
 /// The true model: every error source is one the filter models, with the statistics it assumes
-/// (misalignment and lever-arm error drawn from the filter's prior; white MINS velocity and
-/// attitude noise, which the tuning puts into R).
+/// (misalignment and lever-arm error drawn from the installation's tolerances, the filter's prior;
+/// white MINS velocity and attitude noise of the accuracy the installation states, into R).
 sim::Scenario true_model_scenario() {
   sim::Scenario sc = sim::default_scenario();
   no_flexure_no_vibration(sc);
-  for (auto& s : sc.simu) {
-    s.misalignment_rad.setZero();
-    s.misalignment_sigma_rad = units::deg(1.0);
-    s.lever_arm_error_sigma_m = 0.02;
-  }
+  sc.simu[0] = sim::resolve_station(sc.installation.stations[0], nullptr);  // nothing fixed: all drawn
   sc.mins.errors.velocity_noise_mps = 0.01;
   sc.mins.errors.attitude_noise_rad = arcmin(0.5);
+  sc.installation.mins.velocity_noise_mps = 0.01;
+  sc.installation.mins.attitude_noise_rad = arcmin(0.5);
   return sc;
 }
 
@@ -183,7 +184,7 @@ TEST(MonteCarlo, WithFlexureFiguresReachedAndSigmaConsistent) {
 }
 
 TEST(MonteCarlo, AccuracyTargetMetByTheWingModelWithFiveHertzVelocityMatching) {
-  // Issue #5's accuracy condition (examples/scenarios/accuracy_target.yaml), 30 runs, V&ATT with
+  // The accuracy condition (examples/scenarios/accuracy_target.yaml), 30 runs, V&ATT with
   // both flexures as states (30 states) and velocity matching at 5 Hz (docs/results.md).
   // Measured: ζ RMS 0.27/0.24/0.38′ at 30 s and 0.17/0.20/0.19′ at 90 s; σ 0.24/0.26/0.42′ and
   // 0.19/0.24/0.20′. The target is ≤ 0.5′ and ≤ 0.3′; the bounds below are the measured
@@ -202,6 +203,34 @@ TEST(MonteCarlo, AccuracyTargetMetByTheWingModelWithFiveHertzVelocityMatching) {
     EXPECT_LT(z30.rms[i], 1.3 * z30.sigma[i]) << i;
     EXPECT_LT(z90.rms[i], 1.3 * z90.sigma[i]) << i;
   }
+}
+
+TEST(MonteCarlo, WarmStartFromAnEarlierFlightConvergesFasterToTheSameAccuracy) {
+  // The same 10 aircraft and flights, cold (installation tolerances: 1° mounting, 2 cm lever arm)
+  // and warm (each aircraft's calibration from an earlier flight, 1σ × 2).
+  MonteCarloConfig c;
+  c.scenario = sim::default_scenario();
+  c.scenario.simu[0] = sim::resolve_station(c.scenario.installation.stations[0], nullptr);  // ζ_stat drawn
+  c.runs = 10;
+  c.variants = {variant_spec("vatt30")};
+  c.settings = [](config::FilterSettings&) {};  // the installation's own filter settings
+  const MonteCarloResult cold = run_monte_carlo(c);
+  c.warm_start = true;
+  const MonteCarloResult warm = run_monte_carlo(c);
+  for (double t : {5.0, 10.0}) {
+    const AxisStats a = stats_at(cold, 0, Quantity::kZetaStat, index_at(cold, t));
+    const AxisStats b = stats_at(warm, 0, Quantity::kZetaStat, index_at(warm, t));
+    EXPECT_LT(max_axis(b.rms), 0.5 * max_axis(a.rms)) << t;  // faster
+    EXPECT_LT(max_axis(b.sigma), 0.5 * max_axis(a.sigma)) << t;
+  }
+  const AxisStats a = stats_at(cold, 0, Quantity::kZetaStat, index_at(cold, 90.0));
+  const AxisStats b = stats_at(warm, 0, Quantity::kZetaStat, index_at(warm, 90.0));
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_LT(b.rms[i], 1.15 * a.rms[i]) << i;   // at least as accurate (10 runs: RMS ±22 % 1σ)
+    EXPECT_LT(b.rms[i], 1.4 * b.sigma[i]) << i;  // and honest
+  }
+  EXPECT_TRUE(warm.runs[0][0].final_estimate.health & pipeline::kHealthWarmStart);
+  EXPECT_FALSE(cold.runs[0][0].final_estimate.health & pipeline::kHealthWarmStart);
 }
 
 TEST(MonteCarlo, SameSeedsSameNumbersWhateverTheThreadCount) {

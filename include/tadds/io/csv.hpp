@@ -74,4 +74,31 @@ class CsvWriter {
   std::string buf_;
 };
 
+/// A CSV file that grows while it is written (live alignment, recording): each row goes to the
+/// file in one write(2) on an O_APPEND descriptor, so a process killed at any instant leaves only
+/// complete rows, and a reader sees every row as soon as it is written. An existing file with the
+/// same header is appended to (a restarted writer continues its file); one with another header is
+/// an error naming the file.
+class CsvAppender {
+ public:
+  CsvAppender(const std::string& path, std::vector<std::string> columns,
+              const std::vector<std::string>& comment_lines = {});
+  ~CsvAppender();
+  CsvAppender(const CsvAppender&) = delete;
+  CsvAppender& operator=(const CsvAppender&) = delete;
+  /// Appends one row; throws naming the file and the OS error if the write fails.
+  void row(const std::vector<double>& values);
+  void close();
+  bool appended() const { return appended_; }  ///< the file existed and is continued
+  const std::string& path() const { return path_; }
+
+ private:
+  void write_all(const std::string& text);
+  std::string path_;
+  std::vector<std::string> columns_;
+  int fd_ = -1;
+  bool appended_ = false;
+  std::string buf_;
+};
+
 }  // namespace tadds::io

@@ -20,6 +20,8 @@ namespace tadds::io {
 
 /// The column names of an IMU file, in the order written.
 const std::vector<std::string>& imu_csv_columns();
+/// The row of `s` in the order of imu_csv_columns().
+void imu_csv_row(const core::ImuIncrement& s, std::vector<double>& out);
 
 /// Streams an IMU file one sample at a time.
 class ImuCsvReader {
@@ -45,6 +47,7 @@ class ImuCsvWriter {
 
  private:
   CsvWriter csv_;
+  std::vector<double> row_;
 };
 
 std::vector<core::ImuIncrement> read_imu_csv(const std::string& path);

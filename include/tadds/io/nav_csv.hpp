@@ -19,6 +19,8 @@
 namespace tadds::io {
 
 const std::vector<std::string>& nav_csv_columns();
+/// The row of `s` in the order of nav_csv_columns().
+void nav_csv_row(const core::NavSample& s, std::vector<double>& out);
 
 class NavCsvReader {
  public:
@@ -42,6 +44,7 @@ class NavCsvWriter {
 
  private:
   CsvWriter csv_;
+  std::vector<double> row_;
 };
 
 std::vector<core::NavSample> read_nav_csv(const std::string& path);

@@ -69,6 +69,15 @@ struct AlignerConfig {
 
   core::Quat q_ab_nominal = core::Quat::Identity();  ///< nominal mounting a->b (C̃_ab)
   core::Vec3 lever_arm_a_m = core::Vec3::Zero();     ///< nominal lever arm r^a of the SIMU
+  /// A start from an earlier estimate (warm start, resume; config::StationPrior): the filter
+  /// linearises about this mounting and lever arm instead of the nominal ones (their 1σ are in
+  /// `filter`), and removes these bias estimates from the first sample on. ζ and δr are still
+  /// reported against the nominal values above, so a warm-started estimate means what a cold one
+  /// does; the estimates carry HEALTH_WARM_START.
+  std::optional<core::Quat> q_ab_initial;
+  std::optional<core::Vec3> lever_arm_initial_a_m;
+  core::Vec3 init_accel_bias_b_mps2 = core::Vec3::Zero();
+  core::Vec3 init_gyro_bias_b_radps = core::Vec3::Zero();
 
   filter::FilterConfig filter;
 
@@ -190,5 +199,7 @@ void run_offline(Aligner& a, const std::vector<core::NavSample>& nav, const std:
 /// Resolves kAuto for a variant.
 StateModel resolve_state_model(filter::Variant v, StateModel m);
 bool resolve_denoise(filter::Variant v, DenoiseMode m);
+/// The number of states of a (resolved) state model.
+int state_count(StateModel m);
 
 }  // namespace tadds::pipeline

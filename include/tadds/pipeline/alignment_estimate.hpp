@@ -23,6 +23,8 @@ enum HealthBits : std::uint32_t {
   kHealthInnovationGated = 32,  ///< measurements rejected by the χ² gate, recently
   kHealthDeadlineMissed = 64,   ///< an input topic missed its QoS deadline (raised by the DDS layer)
   kHealthBadInput = 128,        ///< invalid samples (NaN, time backwards, duplicate) dropped, recently
+  kHealthWarmStart =
+      256,  ///< started from an earlier estimate (calibration, resumed state), not the installation prior
 };
 /// The bits that make an estimate "degraded".
 inline constexpr std::uint32_t kHealthFaultMask = kHealthMinsStale | kHealthImuGap | kHealthCovarianceFault |
@@ -43,7 +45,11 @@ struct AlignmentEstimate {
   core::Vec3 phi_sigma_rad = core::Vec3::Zero();   ///< 1σ of the remaining SIMU attitude error, n
   core::Vec3 zeta_rad = core::Vec3::Zero();        ///< mounting misalignment ζ = ζ_stat + ζ_flex, b
   core::Vec3 zeta_sigma_rad = core::Vec3::Zero();  ///< 1σ of ζ, b
-  core::Vec3 vel_err_n_mps = core::Vec3::Zero();   ///< SIMU velocity error removed so far, n
+  /// The static part ζ_stat of ζ (the boresight a weapon or sensor alignment applies) and its 1σ;
+  /// equal to ζ and its 1σ in the models without a flexure state (V, 18 states).
+  core::Vec3 zeta_stat_rad = core::Vec3::Zero();
+  core::Vec3 zeta_stat_sigma_rad = core::Vec3::Zero();
+  core::Vec3 vel_err_n_mps = core::Vec3::Zero();  ///< SIMU velocity error removed so far, n
   core::Vec3 vel_err_sigma_n_mps = core::Vec3::Zero();
   core::Vec3 accel_bias_b_mps2 = core::Vec3::Zero();  ///< accelerometer bias estimate, b
   core::Vec3 accel_bias_sigma_b_mps2 = core::Vec3::Zero();

@@ -18,7 +18,7 @@
 // (NED at the SIMU's latitude/longitude, which differs from the MINS's by ~|r|/R ≈ 1e-6 rad),
 // i.e. exactly what a perfect mechanization of imu_ideal computes. Increments are 3-point
 // Gauss-Legendre integrals per sample interval, split at the flight segment boundaries; flexure
-// and vibration states are generated exactly (sim/markov.hpp) on the SIMU sample grid and joined
+// and vibration states are generated exactly (core/markov.hpp) on the SIMU sample grid and joined
 // by Hermite polynomials (cubic for angles, quintic for the lever arm, so ṙ and r̈ are continuous).
 //
 // Deterministic: the same scenario and seed give the same bytes on any thread count; simulate()

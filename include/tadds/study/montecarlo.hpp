@@ -7,7 +7,7 @@
 // SIMU time; the denoiser's delay does not shift them, estimates keep their SIMU time stamps):
 //   φ   = log(C_bn C̃_bnᵀ)                    SIMU attitude error, n (C̃ = exp(−[φ×]) C)
 //   ζ   = ζ_true − ζ̂,  ζ_true = ζ_stat + ζ_flex  (the IDL's mounting misalignment; ζ_vib is noise)
-//   ζ_s = ζ_stat − ζ̂                           (against the static part only)
+//   ζ_s = ζ_stat − ζ̂_stat                      (the static part; ζ̂_stat = ζ̂ in V and 18 states)
 //   ε_a, ε_g = true bias − estimate (b),  δV = Ṽ − V (n)
 //   NEES = eᵀ P⁻¹ e over the filter's own states [δV, φ, ε_a, ε_g, (ζ), δr] (15 or 18 dof), with
 //          the ζ of the model (ζ_stat + ζ_flex) — meaningful as a consistency test when the model
@@ -18,27 +18,28 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "tadds/config/calibration.hpp"
+#include "tadds/config/tuning.hpp"
 #include "tadds/pipeline/aligner.hpp"
 #include "tadds/sim/scenario.hpp"
-#include "tadds/study/tuning.hpp"
 
 namespace tadds::study {
 
+/// One filter of the study: a model of config::model_choices() (v, vatt, vatt-rw, vatt18, vatt24,
+/// vatt30, vatt-wavelet), tuned from the scenario's installation (never from its truth).
 struct VariantSpec {
-  std::string name;  ///< label in tables, files and plots
-  filter::Variant variant = filter::Variant::kVAtt;
-  pipeline::StateModel model = pipeline::StateModel::kAuto;
-  pipeline::DenoiseMode denoise = pipeline::DenoiseMode::kAuto;
-  TuningOptions tuning;
+  std::string name;             ///< the model name; label in tables, files and plots
+  std::optional<bool> denoise;  ///< wavelet denoising on/off (default: the model's own choice)
 };
-/// "v", "vatt", "vatt-wavelet" → the paper's three variants; "vatt-rw": V&ATT with the paper's
-/// random-walk flexure (FlexModel::kRandomWalk); "vatt18": the wavelet variant's 18-state model
-/// (ζ̇ = 0) on raw data, to separate the effect of the model from that of the denoising;
-/// "vatt24": V&ATT with the second-order flexure model (pipeline::StateModel::kVAtt24).
+/// Throws tadds::Error listing the model names for an unknown one.
 VariantSpec variant_spec(const std::string& name);
+
+/// The paper's matching rates: velocity at 1 Hz, attitude at 20 Hz, propagation every SIMU sample.
+void paper_rates(config::FilterSettings& f);
 
 struct MonteCarloConfig {
   sim::Scenario scenario;
@@ -49,7 +50,17 @@ struct MonteCarloConfig {
   unsigned threads = 0;             ///< 0: std::thread::hardware_concurrency()
   double eval_rate_hz = 10.0;       ///< evaluation instants per second of SIMU time
   bool record_innovations = false;  ///< keep every velocity/attitude innovation (whiteness tests)
-  /// Called for each Aligner configuration before the run (e.g. to change a rate in a study).
+  /// Warm start: before each run, the same aircraft (the run's true static mounting and lever-arm
+  /// error) flies once more with other sensor errors, noise and flexure (another seed); its cold
+  /// alignment's final estimate, as a calibration with its 1σ × warm_start_inflation, is the prior
+  /// of the run (config::warm_start_prior). The same seeds without it give the cold runs.
+  bool warm_start = false;
+  double warm_start_inflation = config::kWarmStartInflation;
+  /// Called on the station's filter settings (the installation's) before the tuning. Default: the
+  /// paper's matching rates (velocity 1 Hz, attitude 20 Hz, covariance propagated every sample),
+  /// so that the study reproduces the paper's conditions whatever the installation recommends.
+  std::function<void(config::FilterSettings&)> settings = paper_rates;
+  /// Called for each Aligner configuration before the run.
   std::function<void(pipeline::AlignerConfig&)> customize;
   /// Progress: runs done (called from worker threads, serialised).
   std::function<void(std::size_t done, std::size_t total)> progress;
@@ -58,8 +69,8 @@ struct MonteCarloConfig {
 /// Time series of one run of one variant, at the evaluation instants.
 struct RunSeries {
   std::vector<double> t_s;  ///< seconds from the flight start
-  std::vector<Eigen::Vector3d> phi_err, phi_sig, zeta_err, zeta_stat_err, zeta_sig, gyro_err, gyro_sig, accel_err,
-      accel_sig, vel_err, vel_sig;
+  std::vector<Eigen::Vector3d> phi_err, phi_sig, zeta_err, zeta_stat_err, zeta_sig, zeta_stat_sig, gyro_err, gyro_sig,
+      accel_err, accel_sig, vel_err, vel_sig;
   std::vector<double> nees;
   int nees_dof = 0;
   std::vector<pipeline::InnovationRecord> innovations;  ///< if record_innovations

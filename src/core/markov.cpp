@@ -1,4 +1,4 @@
-#include "tadds/sim/markov.hpp"
+#include "tadds/core/markov.hpp"
 
 #include <fmt/format.h>
 
@@ -10,7 +10,7 @@
 #include "tadds/core/error.hpp"
 #include "tadds/core/units.hpp"
 
-namespace tadds::sim {
+namespace tadds::core {
 
 Eigen::MatrixXd expm(const Eigen::MatrixXd& m) {
   const double norm = m.cwiseAbs().rowwise().sum().maxCoeff();
@@ -184,12 +184,9 @@ GaussMarkov::Discrete GaussMarkov::discretize(double step_s) const {
   return d;
 }
 
-VecN GaussMarkov::draw_stationary(Rng& rng) const {
+MatN GaussMarkov::stationary_sqrt() const {
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es{Eigen::MatrixXd(p_)};
-  const Eigen::MatrixXd l = es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
-  VecN z(order());
-  for (Eigen::Index i = 0; i < z.size(); ++i) z(i) = rng.normal();
-  return l * z;
+  return es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
 }
 
-}  // namespace tadds::sim
+}  // namespace tadds::core

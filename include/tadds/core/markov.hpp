@@ -14,9 +14,7 @@
 
 #include <Eigen/Core>
 
-#include "tadds/sim/random.hpp"
-
-namespace tadds::sim {
+namespace tadds::core {
 
 using MatN = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 3, 3>;
 using VecN = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3, 1>;
@@ -53,8 +51,15 @@ class GaussMarkov {
   };
   Discrete discretize(double step_s) const;
 
-  /// A state drawn from the stationary distribution.
-  VecN draw_stationary(Rng& rng) const;
+  /// L with L Lᵀ = P∞ (to draw a stationary state as L z, z ~ N(0, I)).
+  MatN stationary_sqrt() const;
+  /// A state drawn from the stationary distribution; `rng.normal()` gives N(0, 1) draws.
+  template <class Rng>
+  VecN draw_stationary(Rng& rng) const {
+    VecN z(order());
+    for (Eigen::Index i = 0; i < z.size(); ++i) z(i) = rng.normal();
+    return stationary_sqrt() * z;
+  }
 
  private:
   MatN a_;
@@ -62,4 +67,4 @@ class GaussMarkov {
   MatN p_;
 };
 
-}  // namespace tadds::sim
+}  // namespace tadds::core

@@ -1,0 +1,152 @@
+#pragma once
+// config::Installation — an aircraft's transfer-alignment installation as the integrator knows it
+// from the installation drawing and the sensors' data sheets: the MINS, and per SIMU station its
+// nominal lever arm and mounting with their tolerances, the sensor grade, the structural model
+// (wing flexure, vibration) and the filter settings. No truth is in it: the filter's P0, Q and R
+// come from these numbers only (config/tuning.hpp); the simulator adds the truth on top
+// (sim::Scenario). In memory everything is SI; the YAML file (docs/installation.md) carries the
+// unit in every key.
+//
+// Mounting, as in docs/ALGORITHM.md: C_ab (a = MINS body, b = SIMU body) nominal is
+// euler_to_dcm(mounting_rpy)ᵀ, i.e. the SIMU axes are the MINS axes turned by roll, pitch, yaw
+// (3-2-1). The tolerance mounting_sigma is the 1σ of the mounting misalignment ζ per SIMU axis
+// (the true C_ab = exp([ζ×]) C_ab_nominal); lever_arm_sigma the 1σ of the lever-arm error δr per
+// MINS axis (true r = nominal + δr).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tadds/core/types.hpp"
+#include "tadds/core/units.hpp"
+
+namespace tadds::config {
+
+using core::Mat3;
+using core::Vec3;
+
+/// Sensor grade of a SIMU (data sheet), SI; paper Table 4 by default. Biases are turn-on
+/// constants of this 1σ per axis; noises are white densities per axis.
+struct SensorGrade {
+  double accel_bias_sigma_mps2 = 200.0 * units::kMicroG_mps2;     ///< 200 µg
+  double accel_noise_mps2_rthz = 50.0 * units::kMicroG_mps2;      ///< 50 µg/√Hz (velocity random walk)
+  double gyro_bias_sigma_radps = 1.0 * units::kDegPerHour_radps;  ///< 1.0 °/h
+  double gyro_noise_radps_rthz = 1.8 * units::kDegPerHour_radps;  ///< 1.8 °/(h·√Hz) = 0.03 °/√h
+  double accel_scale_sigma = 0.0;  ///< scale-factor error 1σ per axis (dimensionless; 1e-6 = 1 ppm)
+  double gyro_scale_sigma = 0.0;
+  double accel_quantum_mps = 0.0;  ///< dv quantisation step (0: none)
+  double gyro_quantum_rad = 0.0;   ///< dtheta quantisation step (0: none)
+};
+
+/// Wing flexure between MINS and SIMU: angular ζ_flex per axis a 2nd-order Markov process, linear
+/// (lever-arm) flexure per axis a 3rd-order Markov process, both critically damped with the given
+/// standard deviation and 1/e correlation time (core/markov.hpp). σ = 0 disables an axis; all
+/// zero is a rigid mount.
+struct FlexureSpec {
+  Vec3 angular_sigma_rad = Vec3::Constant(3.0 * units::kArcminToRad);  ///< 3 arcmin
+  Vec3 angular_tau_s = Vec3::Constant(0.5);
+  Vec3 linear_sigma_m = Vec3(0.005, 0.005, 0.01);
+  Vec3 linear_tau_s = Vec3::Constant(1.0);
+
+  bool rigid() const { return angular_sigma_rad.isZero() && linear_sigma_m.isZero(); }
+  static FlexureSpec none();
+};
+
+/// One vibration mode (a damped resonance driven by white noise), per axis.
+struct VibrationMode {
+  double frequency_hz = 0.0;
+  double damping = 0.1;       ///< damping ratio ξ
+  Vec3 sigma = Vec3::Zero();  ///< angular: rms angle [rad]; linear: rms acceleration [m/s²]
+};
+
+/// Vibration of the SIMU relative to the MINS: angular modes add to ζ (ζ_vib), linear modes to the
+/// lever arm (3rd order per mode, σ on ẍ). The filter sees it as measurement noise (R).
+struct VibrationSpec {
+  std::vector<VibrationMode> angular;
+  std::vector<VibrationMode> linear;
+};
+
+/// The filter of a station. The model names are those of config::model_choices() (tuning.hpp):
+/// v, vatt, vatt-rw, vatt18, vatt24, vatt30, vatt-wavelet.
+struct FilterSettings {
+  std::string model = "vatt30";                ///< the most accurate consistent model (docs/results.md)
+  std::optional<bool> denoise;                 ///< wavelet denoising of the SIMU data; nullopt: the model's own choice
+  double vel_rate_hz = 5.0;                    ///< velocity-matching rate (0: off)
+  double att_rate_hz = 20.0;                   ///< attitude-matching rate (0: off; V has none)
+  double propagation_step_s = 0.02;            ///< covariance propagation step (0: every SIMU sample)
+  double output_rate_hz = 10.0;                ///< estimates per second of SIMU time (0: on health changes only)
+  double vel_gate_nis = 21.107516;             ///< χ²(3) gate on the velocity NIS (1 − 1e-4)
+  double att_gate_nis = 21.107516;             ///< χ²(3) gate on the attitude NIS
+  std::uint32_t max_consecutive_rejects = 10;  ///< then an update is forced through the gate
+  double mins_wait_s = 1.0;      ///< SIMU data waits this long [s of SIMU time] for MINS data, then coasts
+  double imu_max_fill_s = 0.25;  ///< SIMU gaps up to this are bridged; longer ones restart
+  double mins_max_gap_s = 0.1;   ///< MINS interpolation across time steps up to this
+  double convergence_sigma_rad = units::arcmin(1.0);  ///< CONVERGED below this mounting 1σ
+  double health_hold_s = 2.0;                         ///< event health bits stay set this long [s of SIMU time]
+};
+
+/// One slave IMU station.
+struct StationSpec {
+  std::uint32_t sensor_id = 1;  ///< ImuSample key; unique in the installation
+  std::string name = "simu";
+  double rate_hz = 200.0;                                     ///< nominal SIMU rate
+  Vec3 lever_arm_a_m = Vec3::Zero();                          ///< nominal r^a: SIMU position relative to the MINS, in a
+  Vec3 lever_arm_sigma_a_m = Vec3::Constant(0.02);            ///< tolerance of r^a, 1σ per axis
+  Vec3 mounting_rpy_rad = Vec3::Zero();                       ///< nominal mounting (see the header comment)
+  Vec3 mounting_sigma_rad = Vec3::Constant(units::deg(1.0));  ///< tolerance of the mounting, 1σ per SIMU axis
+  SensorGrade grade;
+  FlexureSpec flexure;
+  VibrationSpec vibration;
+  /// The installation's filter section with this station's overrides applied.
+  FilterSettings filter;
+
+  /// C_ab nominal (a -> b) of mounting_rpy_rad.
+  Mat3 c_ab_nominal() const;
+};
+
+/// The master INS: which NavSolution source to follow and how accurate its output is.
+struct MinsSpec {
+  std::optional<std::uint32_t> source_id;  ///< NavSolution source_id (nullopt: the first seen)
+  double rate_hz = 100.0;                  ///< nominal output rate
+  double attitude_sigma_rad = 0.0;         ///< slowly varying attitude error, 1σ per axis (into the SIMU's φ(0))
+  double attitude_noise_rad = 0.0;         ///< white attitude noise per solution, 1σ per axis (into R_att)
+  double velocity_noise_mps = 0.0;         ///< white velocity noise per solution, 1σ per axis (into R_v)
+};
+
+struct Installation {
+  std::string name = "installation";
+  std::string source = "built-in";  ///< file it was read from, for messages
+  MinsSpec mins;
+  FilterSettings filter;  ///< the defaults every station starts from
+  std::vector<StationSpec> stations;
+
+  /// The station of `sensor_id`, or nullptr.
+  const StationSpec* find(std::uint32_t sensor_id) const;
+  /// The station of `sensor_id`; throws tadds::Error naming the source and the ids it has.
+  const StationSpec& station(std::uint32_t sensor_id) const;
+  std::vector<std::uint32_t> sensor_ids() const;
+
+  /// Throws tadds::Error naming the source and the offending station and field.
+  void validate() const;
+};
+
+/// The paper's installation (Sun & Deng 2009, section 4.1; docs/installation.md): an error-free
+/// MINS at 100 Hz and one SIMU (sensor_id 1, 200 Hz) on a wing pylon at r^a = [-2, 4.5, 0.5] m,
+/// nominal mounting aligned with the MINS (tolerance 1° per axis, lever arm 2 cm), Table 4 sensor
+/// grade, angular flexure σ = 3', τ = 0.5 s, linear flexure σ = (5, 5, 10) mm, τ = 1 s, vibration
+/// modes at 8/20 Hz (angular) and 12/25 Hz (linear). examples/aircraft/paper_pylon.yaml is the
+/// same installation as a file.
+Installation default_installation();
+/// The station of default_installation().
+StationSpec default_station();
+
+/// Reads an installation file (YAML). Unknown keys, wrong types and bad values are tadds::Error
+/// naming the file, line, column and key path (e.g. "stations[0].grade.gyro_bias_dph").
+Installation load_installation(const std::string& path);
+/// Same from text; `source` names it in messages.
+Installation parse_installation(const std::string& yaml_text, const std::string& source);
+/// The installation as YAML in the file format (every field written, units in the keys).
+std::string installation_to_yaml(const Installation& inst);
+
+}  // namespace tadds::config

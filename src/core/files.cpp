@@ -1,0 +1,45 @@
+#include "tadds/core/files.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "tadds/core/error.hpp"
+
+namespace tadds::core {
+
+void write_file_atomic(const std::string& path, const std::string& content, const std::string& what) {
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  const auto fail = [&](const char* step) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    throw Error(path + ": cannot write " + what + " (" + step + "): " + std::strerror(err));
+  };
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    const int err = errno;
+    throw Error(path + ": cannot write " + what + " (create " + tmp + "): " + std::strerror(err));
+  }
+  std::size_t done = 0;
+  while (done < content.size()) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      ::close(fd);
+      fail("write");
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0) {
+    ::close(fd);
+    fail("fsync");
+  }
+  if (::close(fd) != 0) fail("close");
+  if (::rename(tmp.c_str(), path.c_str()) != 0) fail("rename");
+}
+
+}  // namespace tadds::core
