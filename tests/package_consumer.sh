@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs this build into a private prefix, builds an example project (examples/consumer by
-# default) against it with find_package(tadds), and runs it.
+# default) against it with find_package(tadds), and runs it (the embed example on a flight that
+# `tadds simulate` writes first, with examples/aircraft/paper_pylon.yaml).
 # Usage: package_consumer.sh <source dir> <build dir> [example [executable]]
 set -euo pipefail
 src=$1
@@ -18,4 +19,11 @@ if grep -q -- "-I$src/include" "$work/CMakeFiles/$exe.dir/flags.make"; then
   echo "consumer includes the tadds source tree: the package is not self-contained" >&2
   exit 1
 fi
-"$work/$exe"
+if [[ "$example" == embed ]]; then
+  # The embedding example aligns a recorded flight with nothing but the installation file.
+  "$bld/src/cli/tadds" simulate --scenario "$src/examples/scenarios/c_manoeuvre.yaml" --seed 42 --out "$work/data" \
+    >/dev/null
+  "$work/$exe" "$src/examples/aircraft/paper_pylon.yaml" "$work/data"
+else
+  "$work/$exe"
+fi

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -41,8 +42,12 @@ struct AlignmentNode::Impl {
     bool imu;  ///< IMU reader (else MINS)
     fdds::InstanceHandle_t instance;
   };
+  struct StateItem {  ///< an AlignmentState on the network (resume)
+    pipeline::AlignmentEstimate e;
+    fdds::InstanceHandle_t publication;
+  };
   struct FinishItem {};
-  using Item = std::variant<NavItem, ImuItem, DeadlineItem, FinishItem>;
+  using Item = std::variant<NavItem, ImuItem, DeadlineItem, StateItem, FinishItem>;
 
   struct Sensor {
     std::unique_ptr<pipeline::Aligner> aligner;
@@ -66,10 +71,12 @@ struct AlignmentNode::Impl {
   void handle(const NavItem& n);
   void handle(const ImuItem& m);
   void handle(const DeadlineItem& d);
+  void handle(const StateItem& st);
   void handle(const FinishItem&);
+  bool aligned_here(std::uint32_t id) const;
   void check_node_deadlines(std::int64_t now_ns);
-  Sensor* sensor(std::uint32_t id, bool create);
-  void new_aligner(std::uint32_t id, Sensor& s);
+  Sensor* sensor(std::uint32_t id, core::TimeNs first_ns);
+  void new_aligner(std::uint32_t id, Sensor& s, core::TimeNs first_ns, bool may_resume);
   void publish(std::uint32_t id, const pipeline::AlignmentEstimate& e);
   void on_event(const EndpointEvent& e, bool imu);
   void log(pipeline::LogLevel level, const std::string& msg) const;
@@ -91,14 +98,18 @@ struct AlignmentNode::Impl {
   std::atomic<bool> node_deadline_{false};  ///< the node supervises the IMU deadline (see config)
 
   // Worker-thread state.
-  std::set<std::uint32_t> unknown_logged_;  ///< sensors config_for declined (logged once)
+  std::set<std::uint32_t> unknown_logged_;  ///< sensors not aligned here (logged once)
   std::map<std::uint32_t, Sensor> sensors_;
   std::deque<core::NavSample> nav_history_;
   std::optional<std::uint32_t> mins_source_;
   bool other_source_logged_ = false;
   std::int64_t next_deadline_check_ns_ = INT64_MAX;  ///< no later than the earliest node deadline
 
+  std::map<std::uint32_t, pipeline::AlignmentEstimate> network_states_;  ///< newest per sensor (resume)
+
   std::unique_ptr<Writer<tadds::AlignmentState>> state_writer_;
+  fdds::InstanceHandle_t own_writer_{};
+  std::unique_ptr<Reader<tadds::AlignmentState>> state_reader_;
   std::unique_ptr<Reader<tadds::NavSolution>> nav_reader_;
   std::unique_ptr<Reader<tadds::ImuSample>> imu_reader_;
   std::thread worker_;
@@ -129,8 +140,17 @@ AlignmentNode::AlignmentNode(QosProfiles profiles, int domain_id, AlignmentNodeC
 AlignmentNode::~AlignmentNode() = default;
 
 void AlignmentNode::Impl::start() {
-  if (!cfg_.config_for) throw Error("AlignmentNode: config_for is not set (the Aligner configuration per sensor_id)");
+  cfg_.installation.validate();
+  for (std::uint32_t id : cfg_.sensor_ids) cfg_.installation.station(id);  // throws naming the ids it has
+  for (const auto& [id, p] : cfg_.warm_start) {
+    if (!cfg_.installation.find(id))
+      throw Error(fmt::format("AlignmentNode: a warm start for sensor_id {}, which installation {} does not have", id,
+                              cfg_.installation.source));
+  }
+  if (!cfg_.mins_source_id) cfg_.mins_source_id = cfg_.installation.mins.source_id;
   if (!(cfg_.nav_history_s >= 0.0)) throw Error("AlignmentNode: nav_history_s must be >= 0");
+  if (!(cfg_.resume_max_age_s > 0.0) || !std::isfinite(cfg_.resume_max_age_s))
+    throw Error("AlignmentNode: resume_max_age_s must be finite and > 0");
   if (!(cfg_.imu_deadline_periods >= 0.0) || !std::isfinite(cfg_.imu_deadline_periods))
     throw Error("AlignmentNode: imu_deadline_periods must be finite and >= 0 (0: off)");
   // Fixed order: the worker first (readers may deliver at once), then writer, readers.
@@ -139,6 +159,15 @@ void AlignmentNode::Impl::start() {
     if (cfg_.publish_states) {
       state_writer_ = std::make_unique<Writer<tadds::AlignmentState>>(
           *participant_, cfg_.topics.alignment, cfg_.profiles.alignment_writer,
+          [this](const EndpointEvent& e) { on_event(e, false); });
+      own_writer_ = state_writer_->get()->get_instance_handle();
+    }
+    if (cfg_.resume) {
+      state_reader_ = std::make_unique<Reader<tadds::AlignmentState>>(
+          *participant_, cfg_.topics.alignment, cfg_.profiles.alignment_reader,
+          [this](const tadds::AlignmentState& m, const fdds::SampleInfo& info) {
+            enqueue(StateItem{from_msg(m), info.publication_handle});
+          },
           [this](const EndpointEvent& e) { on_event(e, false); });
     }
     nav_reader_ = std::make_unique<Reader<tadds::NavSolution>>(
@@ -168,6 +197,7 @@ void AlignmentNode::Impl::start() {
     worker_.join();
     imu_reader_.reset();
     nav_reader_.reset();
+    state_reader_.reset();
     state_writer_.reset();
     throw;
   }
@@ -177,6 +207,7 @@ AlignmentNode::Impl::~Impl() {
   // Readers first: no new samples; then the worker drains what is queued; then the writer.
   imu_reader_.reset();
   nav_reader_.reset();
+  state_reader_.reset();
   {
     std::lock_guard<std::mutex> lk(mutex_);
     stop_ = true;
@@ -282,30 +313,54 @@ void AlignmentNode::Impl::on_event(const EndpointEvent& e, bool imu) {
   if (e.kind == K::deadline_missed) enqueue(DeadlineItem{imu, e.instance});
 }
 
-AlignmentNode::Impl::Sensor* AlignmentNode::Impl::sensor(std::uint32_t id, bool create) {
+bool AlignmentNode::Impl::aligned_here(std::uint32_t id) const {
+  if (!cfg_.installation.find(id)) return false;
+  return cfg_.sensor_ids.empty() ||
+         std::find(cfg_.sensor_ids.begin(), cfg_.sensor_ids.end(), id) != cfg_.sensor_ids.end();
+}
+
+AlignmentNode::Impl::Sensor* AlignmentNode::Impl::sensor(std::uint32_t id, core::TimeNs first_ns) {
   auto it = sensors_.find(id);
   if (it != sensors_.end()) return &it->second;
-  if (!create) return nullptr;
+  if (!aligned_here(id)) return nullptr;
   Sensor s;
-  new_aligner(id, s);
+  new_aligner(id, s, first_ns, true);
   if (!s.aligner) return nullptr;
   return &sensors_.emplace(id, std::move(s)).first->second;
 }
 
-void AlignmentNode::Impl::new_aligner(std::uint32_t id, Sensor& s) {
-  std::optional<pipeline::AlignerConfig> c;
-  try {
-    c = cfg_.config_for(id);
-  } catch (const std::exception& e) {
-    log(pipeline::LogLevel::kError, fmt::format("alignment node: sensor {}: no configuration: {}", id, e.what()));
+void AlignmentNode::Impl::new_aligner(std::uint32_t id, Sensor& s, core::TimeNs first_ns, bool may_resume) {
+  s.aligner.reset();
+  const config::StationSpec& station = cfg_.installation.station(id);
+  std::optional<config::StationPrior> prior;
+  std::optional<std::uint64_t> resumed_seq;
+  if (may_resume && cfg_.resume) {
+    // The newest earlier state of this sensor: given (state files) or seen on the network.
+    const pipeline::AlignmentEstimate* best = nullptr;
+    for (const auto* states : {&cfg_.resume_states, &network_states_}) {
+      const auto it = states->find(id);
+      if (it != states->end() && (!best || it->second.stamp_ns > best->stamp_ns)) best = &it->second;
+    }
+    if (best) {
+      const double age_s = std::fabs(core::ns_to_s(first_ns - best->stamp_ns));
+      if (age_s <= cfg_.resume_max_age_s) {
+        prior = config::resume_prior(*best, station);
+        resumed_seq = best->seq;
+      } else {
+        log(pipeline::LogLevel::kInfo,
+            fmt::format("alignment node: sensor {}: not resumed from the state at t = {:.3f} s: {:.1f} s of SIMU time "
+                        "from the first sample (limit {:g} s; another flight?)",
+                        id, core::ns_to_s(best->stamp_ns), age_s, cfg_.resume_max_age_s));
+      }
+    }
   }
-  if (!c) {
-    s.aligner.reset();
-    return;
+  if (!prior) {
+    const auto w = cfg_.warm_start.find(id);
+    if (w != cfg_.warm_start.end()) prior = w->second;
   }
-  c->sensor_id = id;
   try {
-    s.aligner = std::make_unique<pipeline::Aligner>(*c);
+    pipeline::AlignerConfig c = config::aligner_config(cfg_.installation, id, prior ? &*prior : nullptr);
+    s.aligner = std::make_unique<pipeline::Aligner>(c);
   } catch (const std::exception& e) {
     log(pipeline::LogLevel::kError, fmt::format("alignment node: sensor {}: bad configuration: {}", id, e.what()));
     s.aligner.reset();
@@ -314,9 +369,27 @@ void AlignmentNode::Impl::new_aligner(std::uint32_t id, Sensor& s) {
   s.aligner->set_estimate_callback([this, id](const pipeline::AlignmentEstimate& e) { publish(id, e); });
   s.aligner->set_log_callback([this](pipeline::LogLevel l, const std::string& m) { log(l, m); });
   for (const core::NavSample& n : nav_history_) s.aligner->push_nav(n);
-  log(pipeline::LogLevel::kInfo,
-      fmt::format("alignment node: sensor {}: alignment started ({} MINS solutions of history)", id,
-                  nav_history_.size()));
+  if (resumed_seq) {
+    s.seq_base = std::max(s.seq_base, *resumed_seq + 1);
+    {
+      std::lock_guard<std::mutex> lk(mutex_);
+      ++counters_.resumed;
+    }
+    log(pipeline::LogLevel::kWarn,
+        fmt::format("alignment node: sensor {}: alignment resumed from {} (seq continues at {})", id, prior->origin,
+                    s.seq_base));
+  } else {
+    log(pipeline::LogLevel::kInfo,
+        fmt::format("alignment node: sensor {}: alignment started ({}, {} MINS solutions of history)", id,
+                    prior ? "warm start from " + prior->origin : std::string("installation prior"),
+                    nav_history_.size()));
+  }
+}
+
+void AlignmentNode::Impl::handle(const StateItem& st) {
+  if (st.publication == own_writer_) return;  // our own states
+  auto& slot = network_states_[st.e.sensor_id];
+  if (slot.stamp_ns <= st.e.stamp_ns) slot = st.e;
 }
 
 void AlignmentNode::Impl::handle(const NavItem& n) {
@@ -355,8 +428,8 @@ void AlignmentNode::Impl::handle(const NavItem& n) {
 }
 
 void AlignmentNode::Impl::handle(const ImuItem& m) {
-  // A sensor found unknown once stays unknown: config_for is not asked again for every sample.
-  Sensor* s = unknown_logged_.count(m.sensor_id) ? nullptr : sensor(m.sensor_id, true);
+  // A sensor found unknown once stays unknown: the installation is not searched again for every sample.
+  Sensor* s = unknown_logged_.count(m.sensor_id) ? nullptr : sensor(m.sensor_id, m.s.stamp_ns);
   if (s == nullptr) {
     {
       std::lock_guard<std::mutex> lk(mutex_);
@@ -376,7 +449,7 @@ void AlignmentNode::Impl::handle(const ImuItem& m) {
     log(pipeline::LogLevel::kWarn,
         fmt::format("alignment node: sensor {}: new publisher on '{}'; the alignment restarts", m.sensor_id,
                     cfg_.topics.imu));
-    new_aligner(m.sensor_id, *s);
+    new_aligner(m.sensor_id, *s, m.s.stamp_ns, false);
     {
       std::lock_guard<std::mutex> lk(mutex_);
       ++counters_.publisher_restarts;

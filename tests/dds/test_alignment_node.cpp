@@ -13,12 +13,14 @@
 #include <thread>
 
 #include "dds_test_util.hpp"
+#include "tadds/config/calibration.hpp"
+#include "tadds/config/tuning.hpp"
 #include "tadds/core/error.hpp"
+#include "tadds/core/rotations.hpp"
 #include "tadds/core/units.hpp"
 #include "tadds/dds/alignment_node.hpp"
 #include "tadds/dds/publishers.hpp"
 #include "tadds/sim/simulate.hpp"
-#include "tadds/study/tuning.hpp"
 
 namespace tadds {
 using namespace std::chrono_literals;
@@ -41,16 +43,19 @@ bool wait_until(const std::function<bool()>& pred, std::chrono::milliseconds tim
 /// Scenario with `n` SIMU stations of clearly different mountings and lever arms.
 sim::Scenario scenario_with(std::size_t n) {
   sim::Scenario sc = sim::default_scenario();
-  const sim::SimuSpec base = sc.simu.front();
+  const config::StationSpec base = sc.installation.stations.front();
+  const core::Vec3 zeta0 = sc.simu.front().misalignment_rad;
   sc.simu.clear();
+  sc.installation.stations.clear();
   for (std::size_t i = 0; i < n; ++i) {
-    sim::SimuSpec s = base;
+    config::StationSpec s = base;
     s.sensor_id = static_cast<std::uint32_t>(i + 1);
     s.name = "station_" + std::to_string(i + 1);
     const double k = static_cast<double>(i % 4);  // mountings repeat every 4 stations (small angles)
-    s.misalignment_rad = base.misalignment_rad + core::Vec3(0.5, -0.7, 1.2) * k * units::kDegToRad;
-    s.lever_arm_m = base.lever_arm_m + core::Vec3(0.5, -4.0, 0.2) * k;
-    sc.simu.push_back(s);
+    s.lever_arm_a_m = base.lever_arm_a_m + core::Vec3(0.5, -4.0, 0.2) * k;
+    sim::StationTruth t;
+    t.misalignment_rad = zeta0 + core::Vec3(0.5, -0.7, 1.2) * k * units::kDegToRad;
+    sim::add_station(sc, s, t);
   }
   return sc;
 }
@@ -70,15 +75,21 @@ const SimRun& default_run() {
   return run;
 }
 
-pipeline::AlignerConfig config_of(const sim::Scenario& sc, std::uint32_t id, double mins_wait_s) {
-  for (std::size_t i = 0; i < sc.simu.size(); ++i) {
-    if (sc.simu[i].sensor_id == id) {
-      auto c = study::aligner_config_for(sc, i, filter::Variant::kVAtt);
-      c.mins_wait_s = mins_wait_s;
-      return c;
-    }
+/// The scenario's installation with the paper's V&ATT at the paper's rates and this MINS wait.
+config::Installation inst_of(const sim::Scenario& sc, double mins_wait_s) {
+  config::Installation inst = sc.installation;
+  for (auto& st : inst.stations) {
+    st.filter.model = "vatt";
+    st.filter.vel_rate_hz = 1.0;
+    st.filter.att_rate_hz = 20.0;
+    st.filter.propagation_step_s = 0.0;
+    st.filter.mins_wait_s = mins_wait_s;
   }
-  throw Error("no such station");
+  return inst;
+}
+
+pipeline::AlignerConfig config_of(const sim::Scenario& sc, std::uint32_t id, double mins_wait_s) {
+  return config::aligner_config(inst_of(sc, mins_wait_s), id);
 }
 
 /// The offline pipeline on the same data (merged by stamp, MINS first at ties).
@@ -158,12 +169,15 @@ void publish(Publishers& pub, const sim::SimResult& r, const PublishPlan& plan) 
 
 struct Node {
   Node(const dds::TopicNames& t, const std::string& imu_reader, const std::string& nav_reader,
-       std::function<std::optional<pipeline::AlignerConfig>(std::uint32_t)> cfg_for) {
+       const config::Installation& inst, std::vector<std::uint32_t> ids = {},
+       const std::function<void(dds::AlignmentNodeConfig&)>& more = {}) {
     dds::AlignmentNodeConfig c;
     c.topics = t;
     c.profiles.imu_reader = imu_reader;
     c.profiles.nav_reader = nav_reader;
-    c.config_for = std::move(cfg_for);
+    c.installation = inst;
+    c.sensor_ids = std::move(ids);
+    if (more) more(c);
     c.on_state = [this](const pipeline::AlignmentEstimate& e) {
       std::lock_guard<std::mutex> lk(mu);
       states[e.sensor_id].push_back(e);
@@ -229,7 +243,7 @@ TEST(AlignmentNode, ReliableRunEqualsOfflinePipeline) {
   const auto cfg = config_of(run.sc, 1, 1e6);
   const auto ref = offline(run.r, 0, cfg);
   const auto t = topics();
-  Node node(t, rd(kImuRel), rd(kNavLossless), [&](std::uint32_t id) { return config_of(run.sc, id, 1e6); });
+  Node node(t, rd(kImuRel), rd(kNavLossless), inst_of(run.sc, 1e6));
   Publishers pub(t, w(kNavLossless), w(kImuRel), {1});
   ASSERT_TRUE(pub.mins.writer().wait_for_readers(1, 10s));
   ASSERT_TRUE(pub.simu[1]->writer().wait_for_readers(1, 10s));
@@ -261,7 +275,7 @@ TEST(AlignmentNode, ThreeSimusAlignToTheirOwnTruth) {
   const sim::Scenario sc = scenario_with(3);
   const sim::SimResult r = sim::simulate(sc, 11);
   const auto t = topics();
-  Node node(t, rd(kImuRel), rd(kNavLossless), [&](std::uint32_t id) { return config_of(sc, id, 1e6); });
+  Node node(t, rd(kImuRel), rd(kNavLossless), inst_of(sc, 1e6));
   Publishers pub(t, w(kNavLossless), w(kImuRel), {1, 2, 3});
   for (auto& [id, p] : pub.simu) ASSERT_TRUE(p->writer().wait_for_readers(1, 10s));
   ASSERT_TRUE(pub.mins.writer().wait_for_readers(1, 10s));
@@ -294,7 +308,7 @@ TEST(AlignmentNode, TwelveSimusEveryKeyedInstanceIsServedAndPublished) {
   sc.flight.segments.resize(1);  // 10 s straight: enough to start every filter
   const sim::SimResult r = sim::simulate(sc, 3);
   const auto t = topics();
-  Node node(t, "tadds.imu.reader", rd(kNavLossless), [&](std::uint32_t id) { return config_of(sc, id, 1.0); });
+  Node node(t, "tadds.imu.reader", rd(kNavLossless), inst_of(sc, 1.0));
   dds::Participant sub(dds::QosProfiles::load(test::source_qos_file()), "tadds.participant.loopback",
                        test::test_domain_id());
   std::mutex mu;
@@ -336,10 +350,7 @@ TEST(AlignmentNode, BadSamplesAreCountedAndSkippedFilterUnharmed) {
   const auto cfg = config_of(run.sc, 1, 1e6);
   const auto ref = offline(run.r, 0, cfg);
   const auto t = topics();
-  Node node(t, rd(kImuRel), rd(kNavLossless), [&](std::uint32_t id) -> std::optional<pipeline::AlignerConfig> {
-    if (id != 1) return std::nullopt;
-    return config_of(run.sc, id, 1e6);
-  });
+  Node node(t, rd(kImuRel), rd(kNavLossless), inst_of(run.sc, 1e6), {1});
   Publishers pub(t, w(kNavLossless), w(kImuRel), {1, 99});
   ASSERT_TRUE(pub.mins.writer().wait_for_readers(1, 10s));
   ASSERT_TRUE(pub.simu[1]->writer().wait_for_readers(1, 10s));
@@ -383,7 +394,7 @@ TEST(AlignmentNode, BadSamplesAreCountedAndSkippedFilterUnharmed) {
 
 TEST(AlignmentNode, IncompatibleQosIsReportedByName) {
   const auto t = topics();
-  Node node(t, rd(kImuRel), rd(kNavLossless), [](std::uint32_t) { return std::nullopt; });
+  Node node(t, rd(kImuRel), rd(kNavLossless), inst_of(default_run().sc, 1e6));
   Publishers pub(t, "tadds.nav.writer", "tadds.imu.writer", {1});  // best-effort IMU writer
   ASSERT_TRUE(wait_until([&] { return node.node->counters().incompatible_qos >= 1; }, 10s));
   const std::string log = node.log_text();
@@ -401,7 +412,7 @@ TEST(AlignmentNode, LateJoinerGetsTheLatestNavigationAndAligns) {
   first.to_s = 10.0;
   first.skip_imu = [](std::uint32_t, const core::ImuIncrement&) { return true; };
   publish(pub, run.r, first);  // 10 s of MINS with nobody listening
-  Node node(t, rd(kImuRel), "tadds.nav.reader", [&](std::uint32_t id) { return config_of(run.sc, id, 1e6); });
+  Node node(t, rd(kImuRel), "tadds.nav.reader", inst_of(run.sc, 1e6));
   // Transient local: the latest solution arrives without anything new being published.
   ASSERT_TRUE(wait_until([&] { return node.node->counters().nav_received >= 1; }, 10s));
   EXPECT_EQ(node.node->counters().nav_received, 1u);
@@ -423,7 +434,7 @@ TEST(AlignmentNode, LateJoinerGetsTheLatestNavigationAndAligns) {
 TEST(AlignmentNode, MinsStoppedFiveSecondsFlagsCoastsAndRecovers) {
   const SimRun& run = default_run();
   const auto t = topics();
-  Node node(t, rd(kImuRel), rd(kNavLossless), [&](std::uint32_t id) { return config_of(run.sc, id, 1.0); });
+  Node node(t, rd(kImuRel), rd(kNavLossless), inst_of(run.sc, 1.0));
   Publishers pub(t, w(kNavLossless), w(kImuRel), {1});
   ASSERT_TRUE(pub.mins.writer().wait_for_readers(1, 10s));
   ASSERT_TRUE(pub.simu[1]->writer().wait_for_readers(1, 10s));
@@ -456,7 +467,7 @@ TEST(AlignmentNode, MinsStoppedFiveSecondsFlagsCoastsAndRecovers) {
 TEST(AlignmentNode, BestEffortWithDroppedSamplesConvergesAndReportsGaps) {
   const SimRun& run = default_run();
   const auto t = topics();
-  Node node(t, "tadds.imu.reader", rd(kNavLossless), [&](std::uint32_t id) { return config_of(run.sc, id, 1.0); });
+  Node node(t, "tadds.imu.reader", rd(kNavLossless), inst_of(run.sc, 1.0));
   Publishers pub(t, w(kNavLossless), "tadds.imu.writer", {1});
   ASSERT_TRUE(pub.mins.writer().wait_for_readers(1, 10s));
   ASSERT_TRUE(pub.simu[1]->writer().wait_for_readers(1, 10s));
@@ -501,7 +512,7 @@ TEST(AlignmentNode, DefaultImuProfileDeadlineIsKeptByTheNode) {
   const SimRun& run = default_run();
   const auto t = topics();
   const dds::ProfileNames n;
-  Node node(t, n.imu_reader, rd(kNavLossless), [&](std::uint32_t id) { return config_of(run.sc, id, 1.0); });
+  Node node(t, n.imu_reader, rd(kNavLossless), inst_of(run.sc, 1.0));
   Publishers pub(t, w(kNavLossless), n.imu_writer, {1});
   ASSERT_TRUE(pub.mins.writer().wait_for_readers(1, 10s));
   ASSERT_TRUE(pub.simu[1]->writer().wait_for_readers(1, 10s));
@@ -535,7 +546,7 @@ TEST(AlignmentNode, DefaultImuProfileDeadlineIsKeptByTheNode) {
 TEST(AlignmentNode, NodeDeadlineConfigErrorsAreNamed) {
   dds::AlignmentNodeConfig c;
   c.topics = topics();
-  c.config_for = [](std::uint32_t) { return std::optional<pipeline::AlignerConfig>{}; };
+  c.installation = config::default_installation();
   c.imu_deadline_periods = -1.0;
   try {
     dds::AlignmentNode node(dds::QosProfiles::load(test::source_qos_file()), test::test_domain_id(), c);
@@ -548,7 +559,7 @@ TEST(AlignmentNode, NodeDeadlineConfigErrorsAreNamed) {
 TEST(AlignmentNode, RestartedSimuPublisherRestartsItsAlignment) {
   const SimRun& run = default_run();
   const auto t = topics();
-  Node node(t, rd(kImuRel), rd(kNavLossless), [&](std::uint32_t id) { return config_of(run.sc, id, 1e6); });
+  Node node(t, rd(kImuRel), rd(kNavLossless), inst_of(run.sc, 1e6));
   auto pub = std::make_unique<Publishers>(t, w(kNavLossless), w(kImuRel), std::vector<std::uint32_t>{1});
   ASSERT_TRUE(pub->simu[1]->writer().wait_for_readers(1, 10s));
   ASSERT_TRUE(pub->mins.writer().wait_for_readers(1, 10s));
@@ -604,6 +615,108 @@ TEST(AlignmentNode, RestartedSimuPublisherRestartsItsAlignment) {
   ASSERT_TRUE(c.has_value());
   EXPECT_EQ(c->restarts, 0u);  // a fresh Aligner, not a gap restart
   EXPECT_LT(zeta_err_arcmin(run.r, 0, *e).cwiseAbs().maxCoeff(), 3.0);
+}
+
+TEST(AlignmentNode, ResumesFromAnEarlierStateOfTheSameFlightOnly) {
+  const SimRun& run = default_run();
+  const config::Installation inst = inst_of(run.sc, 1e6);
+  // The state a first node had published at 40 s: the offline alignment of [0, 40] s.
+  pipeline::AlignmentEstimate state;
+  {
+    pipeline::Aligner a(config::aligner_config(inst, 1));
+    std::vector<core::NavSample> nav;
+    std::vector<core::ImuIncrement> imu;
+    for (const auto& n : run.r.mins)
+      if (n.stamp_ns <= s_to_ns(40.0)) nav.push_back(n);
+    for (const auto& m : run.r.simu[0].imu)
+      if (m.stamp_ns <= s_to_ns(40.0)) imu.push_back(m);
+    pipeline::run_offline(a, nav, imu);
+    state = a.estimate();
+    state.seq = 399;
+  }
+  for (const bool same_flight : {true, false}) {
+    const auto t = topics();
+    pipeline::AlignmentEstimate given = state;
+    if (!same_flight) given.stamp_ns -= s_to_ns(300.0);  // a state of another flight: too far from the data
+    Node node(t, rd(kImuRel), rd(kNavLossless), inst, {}, [&](dds::AlignmentNodeConfig& c) {
+      c.resume_states = {{1, given}};
+    });
+    Publishers pub(t, w(kNavLossless), w(kImuRel), {1});
+    ASSERT_TRUE(pub.mins.writer().wait_for_readers(1, 10s));
+    ASSERT_TRUE(pub.simu[1]->writer().wait_for_readers(1, 10s));
+    PublishPlan p;
+    p.from_s = 42.0;  // the restarted node's data starts 2 s after the state
+    p.to_s = 60.0;
+    publish(pub, run.r, p);
+    ASSERT_TRUE(pub.simu[1]->writer().wait_for_acknowledgments(10s));
+    ASSERT_TRUE(node.node->wait_idle(10s));
+    node.node->finish();
+    const auto all = node.of(1);
+    ASSERT_FALSE(all.empty());
+    if (same_flight) {
+      EXPECT_EQ(all.front().seq, 400u);  // seq continues after the state's
+      EXPECT_TRUE(all.front().health & pipeline::kHealthWarmStart);
+      EXPECT_EQ(node.node->counters().resumed, 1u);
+      EXPECT_NE(node.log_text().find("alignment resumed from the state seq 399"), std::string::npos) << node.log_text();
+      // it starts where the state was, not from the 1° tolerance, and goes on converging
+      for (int i = 0; i < 3; ++i) {
+        EXPECT_LT(all.front().zeta_stat_sigma_rad[i], 1.5 * state.zeta_stat_sigma_rad[i] + units::arcmin(0.3)) << i;
+        EXPECT_LT(all.back().zeta_stat_sigma_rad[i], state.zeta_stat_sigma_rad[i]) << i;
+        EXPECT_LT(std::fabs(all.front().zeta_stat_rad[i] - state.zeta_stat_rad[i]), units::arcmin(1.0)) << i;
+      }
+    } else {
+      EXPECT_EQ(all.front().seq, 0u);
+      EXPECT_FALSE(all.front().health & pipeline::kHealthWarmStart);
+      EXPECT_EQ(node.node->counters().resumed, 0u);
+      EXPECT_NE(node.log_text().find("not resumed from the state"), std::string::npos) << node.log_text();
+      EXPECT_GT(all.front().zeta_stat_sigma_rad.x(), units::arcmin(30.0));  // the installation's 1°
+    }
+  }
+}
+
+TEST(AlignmentNode, WarmStartPriorAndInstallationErrorsAreNamed) {
+  const SimRun& run = default_run();
+  const config::Installation inst = inst_of(run.sc, 1e6);
+  config::StationCalibration cal;
+  cal.sensor_id = 1;
+  cal.mounting_rpy_rad = core::dcm_to_euler(
+      (core::rotvec_to_dcm(run.r.simu[0].zeta_stat_rad) * inst.stations[0].c_ab_nominal()).transpose());
+  cal.zeta_stat_sigma_rad = core::Vec3::Constant(units::arcmin(0.2));
+  cal.lever_arm_err_sigma_a_m = core::Vec3::Constant(0.005);
+  const config::StationPrior prior = config::warm_start_prior(cal, inst.stations[0], 2.0);
+  const auto t = topics();
+  Node node(t, rd(kImuRel), rd(kNavLossless), inst, {}, [&](dds::AlignmentNodeConfig& c) {
+    c.warm_start = {{1, prior}};
+  });
+  Publishers pub(t, w(kNavLossless), w(kImuRel), {1});
+  ASSERT_TRUE(pub.simu[1]->writer().wait_for_readers(1, 10s));
+  PublishPlan p;
+  p.to_s = 5.0;
+  publish(pub, run.r, p);
+  ASSERT_TRUE(pub.simu[1]->writer().wait_for_acknowledgments(10s));
+  ASSERT_TRUE(node.node->wait_idle(10s));
+  node.node->finish();
+  const auto e = node.node->latest(1);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_TRUE(e->health & pipeline::kHealthWarmStart);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_LT(e->zeta_stat_sigma_rad[i], units::arcmin(0.41)) << i;  // the calibration's 0.2′ × 2, not 1°
+    EXPECT_LT(std::fabs(e->zeta_stat_rad[i] - run.r.simu[0].zeta_stat_rad[i]), units::arcmin(1.2)) << i;
+  }
+  EXPECT_NE(node.log_text().find("warm start from calibration"), std::string::npos) << node.log_text();
+
+  // A station the installation does not have is named where the node is configured.
+  dds::AlignmentNodeConfig c;
+  c.topics = topics();
+  c.installation = inst;
+  c.sensor_ids = {1, 42};
+  try {
+    dds::AlignmentNode bad(dds::QosProfiles::load(test::source_qos_file()), test::test_domain_id(), c);
+    FAIL() << "sensor 42 was accepted";
+  } catch (const Error& x) {
+    EXPECT_NE(std::string(x.what()).find("no station with sensor_id 42 (it has sensor_id 1)"), std::string::npos)
+        << x.what();
+  }
 }
 
 }  // namespace tadds

@@ -5,8 +5,8 @@
 // Aligner `tadds align --offline` drives, so with reliable QoS a live run gives the offline result.
 //
 //   dds::AlignmentNodeConfig cfg;
-//   cfg.config_for = [&](std::uint32_t id) { return my_aligner_config(id); };  // nullopt: not aligned here
-//   cfg.on_state = [](const pipeline::AlignmentEstimate& e) { ... };         // worker thread
+//   cfg.installation = config::load_installation("aircraft.yaml");   // what the filter knows
+//   cfg.on_state = [](const pipeline::AlignmentEstimate& e) { ... };  // worker thread
 //   dds::AlignmentNode node(my_domain_participant, dds::QosProfiles::load(""), cfg);
 //
 // Threads: the reader listeners (Fast DDS threads) only take valid samples, convert them and queue
@@ -17,9 +17,16 @@
 // mins_wait_s ahead of the MINS stream (pipeline/aligner.hpp).
 //
 // Per sensor, documented behaviour:
-//   - first sample: the Aligner is created (config_for) and given the recent MINS history, so a
-//     sensor that starts after the MINS aligns at once; config_for returning nullopt makes the
-//     sensor unknown: its samples are counted (unknown_sensor), logged once, and skipped;
+//   - first sample: the Aligner is created from the installation's station (config::aligner_config;
+//     from a warm-start prior if one is given, or resumed, see below) and given the recent MINS
+//     history, so a sensor that starts after the MINS aligns at once; a sensor_id the installation
+//     does not have (or that sensor_ids leaves out) is unknown: its samples are counted
+//     (unknown_sensor), logged once, and skipped;
+//   - resume: a restarted node loses nothing it had published. A sensor's first sample resumes from
+//     the newest earlier state of that sensor (resume_states, e.g. the node's own state files, or
+//     an AlignmentState read from the network at start) if that state is at most resume_max_age_s
+//     of SIMU time older than the sample: mounting, lever arm and biases with their 1σ
+//     (config::resume_prior), seq continuing after the state's; logged, and HEALTH_WARM_START set;
 //   - a sample from a NEW publisher (another DataWriter GUID, e.g. a restarted SIMU process):
 //     the alignment of that sensor RESTARTS (fresh Aligner: its old state belongs to a stream that
 //     ended; the new one starts its own time line); the published seq keeps increasing;
@@ -33,8 +40,8 @@
 //     coasts by itself when MINS data stops, and recovers when it comes back;
 //   - incompatible QoS, lost samples, liveliness changes: counted and logged with the topic and
 //     the policy named.
-// MINS: the node follows one NavSolution source_id (cfg.mins_source_id, or the first one seen);
-// other sources are counted and ignored.
+// MINS: the node follows one NavSolution source_id (cfg.mins_source_id, the installation's, or the
+// first one seen); other sources are counted and ignored.
 
 #include <chrono>
 #include <cstdint>
@@ -44,6 +51,10 @@
 #include <string>
 #include <vector>
 
+#include <map>
+
+#include "tadds/config/installation.hpp"
+#include "tadds/config/tuning.hpp"
 #include "tadds/dds/qos.hpp"
 #include "tadds/dds/topics.hpp"
 #include "tadds/pipeline/aligner.hpp"
@@ -57,10 +68,21 @@ namespace tadds::dds {
 struct AlignmentNodeConfig {
   TopicNames topics;
   ProfileNames profiles;
-  /// The Aligner configuration of a SIMU sensor_id; nullopt: that sensor is not aligned here.
-  /// Called on the worker thread, once per sensor (and again after a publisher restart).
-  std::function<std::optional<pipeline::AlignerConfig>(std::uint32_t sensor_id)> config_for;
-  /// Follow only this NavSolution source_id (default: the first source seen).
+  /// What the filter knows: the MINS and the SIMU stations (config/installation.hpp).
+  config::Installation installation;
+  /// The stations aligned here (empty: every station of the installation).
+  std::vector<std::uint32_t> sensor_ids;
+  /// Per sensor, a start from an earlier estimate instead of the installation's tolerances
+  /// (config::warm_start_prior of a calibration file).
+  std::map<std::uint32_t, config::StationPrior> warm_start;
+  /// Resume each sensor from its newest earlier state (see the header comment): the states given
+  /// here, and those read from the alignment topic (reader profile profiles.alignment_reader) until
+  /// the sensor's first sample.
+  bool resume = true;
+  std::map<std::uint32_t, pipeline::AlignmentEstimate> resume_states;
+  double resume_max_age_s = 60.0;  ///< [s of SIMU time]
+  /// Follow only this NavSolution source_id (default: the installation's mins.source_id, else the
+  /// first source seen).
   std::optional<std::uint32_t> mins_source_id;
   /// Publish AlignmentState (false: callbacks only, e.g. when the application publishes itself).
   bool publish_states = true;
@@ -87,6 +109,7 @@ struct AlignmentNodeCounters {
   std::uint64_t nav_received = 0;        ///< valid NavSolution samples taken (all sources)
   std::uint64_t nav_other_source = 0;    ///< NavSolution samples of a source not followed
   std::uint64_t unknown_sensor = 0;      ///< ImuSample samples of sensors not aligned here
+  std::uint64_t resumed = 0;             ///< sensors resumed from an earlier state
   std::uint64_t publisher_restarts = 0;  ///< sensors whose publisher changed (alignment restarted)
   std::uint64_t deadline_missed = 0;     ///< deadline-missed events (IMU and MINS readers)
   std::uint64_t incompatible_qos = 0;    ///< incompatible-QoS events (any endpoint)
