@@ -3,130 +3,132 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+
 #include "tadds/core/error.hpp"
 #include "tadds/core/rotations.hpp"
 #include "tadds/core/units.hpp"
-#include "tadds/study/tuning.hpp"
+#include "tadds/sim/scenario.hpp"
 
 namespace tadds::cli {
 
-pipeline::AlignerConfig aligner_config(const AlignOptions& o, const sim::Scenario& sc, std::size_t station) {
-  study::TuningOptions topt;
-  topt.flex = o.flex == "rw" ? study::FlexModel::kRandomWalk : study::FlexModel::kGaussMarkov;
-  topt.att_update_hz = o.att_rate_hz > 0.0 ? o.att_rate_hz : 20.0;
-  const filter::Variant variant = filter::parse_variant(o.variant.c_str());
-  pipeline::StateModel model = pipeline::StateModel::kAuto;
-  if (o.flex == "gm2" || o.flex == "wing") {
-    if (variant != filter::Variant::kVAtt) {
-      throw Error("--flex " + o.flex + ": the second-order flexure models are V&ATT models (--variant vatt), not " +
-                  o.variant);
-    }
-    model = o.flex == "gm2" ? pipeline::StateModel::kVAtt24 : pipeline::StateModel::kVAtt30;
-  }
-  pipeline::AlignerConfig cfg =
-      study::aligner_config_for(sc, station, variant, model, pipeline::DenoiseMode::kAuto, topt);
-  cfg.output_rate_hz = o.output_rate_hz;
-  cfg.vel_update_hz = o.vel_rate_hz;
-  cfg.att_update_hz = o.att_rate_hz;
-  cfg.propagation_step_s = o.propagation_step_s;
-  cfg.mins_wait_s = o.mins_wait_s;
-  cfg.validate();
-  return cfg;
+void add_align_config_options(CLI::App& sub, AlignOptions& o) {
+  sub.add_option("--installation", o.installation_path,
+                 "Installation file: the MINS and each SIMU station's lever arm, mounting, tolerances, sensor grade, "
+                 "structure and filter settings (docs/installation.md)");
+  sub.add_option("--scenario", o.scenario_path,
+                 "Or a simulation scenario, for the installation it refers to (simulated data only)");
+  sub.add_option("--variant", o.model,
+                 "Filter model for every station (overrides the installation's filter.model): " + config::model_names())
+      ->check(CLI::IsMember([] {
+        std::vector<std::string> n;
+        for (const auto& m : config::model_choices()) n.push_back(m.name);
+        return n;
+      }()));
+  sub.add_option("--denoise", o.denoise, "Wavelet denoising on/off for every station (default: the model's)");
+  sub.add_option("--output-rate", o.output_rate_hz, "Estimates per second of SIMU time (overrides the installation)")
+      ->check(CLI::NonNegativeNumber);
+  sub.add_option("--vel-rate", o.vel_rate_hz, "Velocity-matching rate [Hz] (overrides the installation)")
+      ->check(CLI::NonNegativeNumber);
+  sub.add_option("--att-rate", o.att_rate_hz, "Attitude-matching rate [Hz] (overrides the installation)")
+      ->check(CLI::NonNegativeNumber);
+  sub.add_option("--propagation-step", o.propagation_step_s,
+                 "Covariance propagation step [s] (0: every sample; overrides the installation)")
+      ->check(CLI::NonNegativeNumber);
+  sub.add_option("--mins-wait", o.mins_wait_s,
+                 "SIMU data waits this long [s of SIMU time] for MINS data before the filter coasts (overrides the "
+                 "installation)")
+      ->check(CLI::PositiveNumber);
+  sub.add_option("--sensor-id", o.sensor_ids,
+                 "Station(s) to align (repeatable; default: every station live, the first offline)");
+  sub.add_option("--warm-start", o.warm_start_path,
+                 "Start from the mounting and lever arm of an earlier alignment's calibration.yaml (1-sigma times "
+                 "--warm-start-inflation) instead of the installation's tolerances");
+  sub.add_option("--warm-start-inflation", o.warm_start_inflation,
+                 "Factor on the calibration's 1-sigma for the warm start (time, temperature, handling)")
+      ->check(CLI::Range(1.0, 100.0))
+      ->capture_default_str();
+  sub.add_option("--calibration", o.calibration_path,
+                 "Where the calibration (calibration.yaml) is written at the end (default: next to --out offline, in "
+                 "--out-dir live, else the current directory; '' for none)");
 }
 
-const std::vector<std::string>& state_columns() {
-  static const std::vector<std::string> c = {
-      "t_s",
-      "seq",
-      "qw_bn",
-      "qx_bn",
-      "qy_bn",
-      "qz_bn",
-      "qw_ab",
-      "qx_ab",
-      "qy_ab",
-      "qz_ab",
-      "mount_roll_rad",
-      "mount_pitch_rad",
-      "mount_yaw_rad",
-      "phi_x_rad",
-      "phi_y_rad",
-      "phi_z_rad",
-      "phi_sigma_x_rad",
-      "phi_sigma_y_rad",
-      "phi_sigma_z_rad",
-      "zeta_x_rad",
-      "zeta_y_rad",
-      "zeta_z_rad",
-      "zeta_sigma_x_rad",
-      "zeta_sigma_y_rad",
-      "zeta_sigma_z_rad",
-      "vel_err_n_mps",
-      "vel_err_e_mps",
-      "vel_err_d_mps",
-      "vel_err_sigma_n_mps",
-      "vel_err_sigma_e_mps",
-      "vel_err_sigma_d_mps",
-      "accel_bias_x_mps2",
-      "accel_bias_y_mps2",
-      "accel_bias_z_mps2",
-      "accel_bias_sigma_x_mps2",
-      "accel_bias_sigma_y_mps2",
-      "accel_bias_sigma_z_mps2",
-      "gyro_bias_x_radps",
-      "gyro_bias_y_radps",
-      "gyro_bias_z_radps",
-      "gyro_bias_sigma_x_radps",
-      "gyro_bias_sigma_y_radps",
-      "gyro_bias_sigma_z_radps",
-      "lever_arm_err_x_m",
-      "lever_arm_err_y_m",
-      "lever_arm_err_z_m",
-      "lever_arm_err_sigma_x_m",
-      "lever_arm_err_sigma_y_m",
-      "lever_arm_err_sigma_z_m",
-      "vel_innov_nis",
-      "att_innov_nis",
-      "vel_updates",
-      "att_updates",
-      "vel_rejected",
-      "att_rejected",
-      "imu_samples",
-      "imu_gaps",
-      "bad_samples",
-      "denoise_delay_s",
-      "health",
-  };
-  return c;
+config::Installation installation_of(const AlignOptions& o) {
+  if (!o.installation_path.empty() && !o.scenario_path.empty())
+    throw Error("give --installation or --scenario, not both (a scenario refers to its own installation)");
+  if (o.installation_path.empty() && o.scenario_path.empty())
+    throw Error(
+        "tadds align needs the installation: --installation FILE (the MINS and each SIMU station's lever arm, "
+        "mounting, tolerances, sensor grade and structure; examples/aircraft/*.yaml, docs/installation.md), or "
+        "--scenario FILE for simulated data");
+  config::Installation inst = o.installation_path.empty() ? sim::load_scenario(o.scenario_path).installation
+                                                          : config::load_installation(o.installation_path);
+  for (config::StationSpec& s : inst.stations) {
+    config::FilterSettings& f = s.filter;
+    if (o.model) f.model = *o.model;
+    if (o.denoise) f.denoise = o.denoise;
+    if (o.output_rate_hz) f.output_rate_hz = *o.output_rate_hz;
+    if (o.vel_rate_hz) f.vel_rate_hz = *o.vel_rate_hz;
+    if (o.att_rate_hz) f.att_rate_hz = *o.att_rate_hz;
+    if (o.propagation_step_s) f.propagation_step_s = *o.propagation_step_s;
+    if (o.mins_wait_s) f.mins_wait_s = *o.mins_wait_s;
+  }
+  inst.validate();
+  for (std::uint32_t id : o.sensor_ids) inst.station(id);  // throws naming the ids it has
+  return inst;
 }
 
-void write_row(io::CsvWriter& w, const pipeline::AlignmentEstimate& e) {
-  std::vector<double> v;
-  v.reserve(state_columns().size());
-  v.push_back(core::ns_to_s(e.stamp_ns));
-  v.push_back(static_cast<double>(e.seq));
-  for (const core::Quat& q : {e.q_bn, e.q_ab}) {
-    v.insert(v.end(), {q.w(), q.x(), q.y(), q.z()});
+std::map<std::uint32_t, config::StationPrior> warm_start_of(const AlignOptions& o, const config::Installation& inst) {
+  std::map<std::uint32_t, config::StationPrior> out;
+  if (o.warm_start_path.empty()) return out;
+  const config::Calibration cal = config::load_calibration(o.warm_start_path);
+  for (const config::StationCalibration& c : cal.stations) {
+    const config::StationSpec* st = inst.find(c.sensor_id);
+    if (!st)
+      throw Error(fmt::format("{}: calibrates sensor_id {}, which installation {} does not have (it has {})",
+                              o.warm_start_path, c.sensor_id, inst.source, fmt::join(inst.sensor_ids(), ", ")));
+    config::StationPrior p = config::warm_start_prior(c, *st, o.warm_start_inflation);
+    p.origin = o.warm_start_path + " (" + p.origin + ")";
+    out.emplace(c.sensor_id, p);
   }
-  for (const core::Vec3* x :
-       {&e.mount_rpy_rad, &e.phi_rad, &e.phi_sigma_rad, &e.zeta_rad, &e.zeta_sigma_rad, &e.vel_err_n_mps,
-        &e.vel_err_sigma_n_mps, &e.accel_bias_b_mps2, &e.accel_bias_sigma_b_mps2, &e.gyro_bias_b_radps,
-        &e.gyro_bias_sigma_b_radps, &e.lever_arm_err_a_m, &e.lever_arm_err_sigma_a_m}) {
-    v.insert(v.end(), {x->x(), x->y(), x->z()});
+  return out;
+}
+
+std::string calibration_path_of(const AlignOptions& o) {
+  if (o.calibration_path) return *o.calibration_path;
+  namespace fs = std::filesystem;
+  if (o.offline && !o.out_path.empty()) return (fs::path(o.out_path).parent_path() / "calibration.yaml").string();
+  if (!o.offline && !o.out_dir.empty()) return (fs::path(o.out_dir) / "calibration.yaml").string();
+  return "calibration.yaml";
+}
+
+void write_calibration_file(const std::string& path, const config::Installation& inst,
+                            const std::map<std::uint32_t, pipeline::AlignmentEstimate>& finals,
+                            const std::map<std::uint32_t, double>& aligned_s) {
+  if (path.empty() || finals.empty()) return;
+  config::Calibration cal;
+  cal.installation = inst.name;
+  const std::time_t now = std::time(nullptr);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  cal.written_utc = buf;
+  for (const auto& [id, e] : finals) {
+    const config::StationSpec& st = inst.station(id);
+    const auto a = aligned_s.find(id);
+    cal.stations.push_back(config::calibration_of(e, st, st.filter.model, a == aligned_s.end() ? 0.0 : a->second));
   }
-  v.insert(v.end(),
-           {e.vel_innov_nis, e.att_innov_nis, static_cast<double>(e.vel_updates), static_cast<double>(e.att_updates),
-            static_cast<double>(e.vel_rejected), static_cast<double>(e.att_rejected),
-            static_cast<double>(e.imu_samples), static_cast<double>(e.imu_gaps), static_cast<double>(e.bad_samples),
-            e.denoise_delay_s, static_cast<double>(e.health)});
-  w.row(v);
+  config::write_calibration(path, cal);
+  std::cout << fmt::format("calibration of {} station(s) -> {}\n", cal.stations.size(), path);
 }
 
 std::string health_text(std::uint32_t h) {
-  static const char* names[] = {"converged", "degraded", "mins_stale",      "imu_gap",
-                                "cov_fault", "gated",    "deadline_missed", "bad_input"};
+  static const char* names[] = {"converged", "degraded",        "mins_stale", "imu_gap",   "cov_fault",
+                                "gated",     "deadline_missed", "bad_input",  "warm_start"};
   std::string s;
-  for (int i = 0; i < 8; ++i) {
+  for (int i = 0; i < 9; ++i) {
     if (h & (1u << i)) s += (s.empty() ? "" : ",") + std::string(names[i]);
   }
   return s.empty() ? "none" : s;
@@ -142,17 +144,21 @@ void log_to_spdlog(pipeline::LogLevel level, const std::string& message) {
   }
 }
 
-std::string summary_text(const pipeline::AlignmentEstimate& last, const std::string& variant) {
+std::string summary_text(const pipeline::AlignmentEstimate& last, const std::string& model) {
   const auto am = [](double r) { return units::to_arcmin(r); };
   const double dph = units::kDegPerHour_radps, ug = units::kMicroG_mps2;
   std::string s;
-  s += fmt::format("  variant {}  t = {:.3f} s  health {}\n", variant, core::ns_to_s(last.stamp_ns),
+  s += fmt::format("  model {}  t = {:.3f} s  health {}\n", model, core::ns_to_s(last.stamp_ns),
                    health_text(last.health));
   s += fmt::format("  mounting roll/pitch/yaw [deg]  {:.4f} {:.4f} {:.4f}\n", units::to_deg(last.mount_rpy_rad.x()),
                    units::to_deg(last.mount_rpy_rad.y()), units::to_deg(last.mount_rpy_rad.z()));
   s += fmt::format("  zeta [arcmin]  {:.3f} {:.3f} {:.3f}  (1 sigma {:.3f} {:.3f} {:.3f})\n", am(last.zeta_rad.x()),
                    am(last.zeta_rad.y()), am(last.zeta_rad.z()), am(last.zeta_sigma_rad.x()),
                    am(last.zeta_sigma_rad.y()), am(last.zeta_sigma_rad.z()));
+  s +=
+      fmt::format("  zeta_stat (boresight) [arcmin]  {:.3f} {:.3f} {:.3f}  (1 sigma {:.3f} {:.3f} {:.3f})\n",
+                  am(last.zeta_stat_rad.x()), am(last.zeta_stat_rad.y()), am(last.zeta_stat_rad.z()),
+                  am(last.zeta_stat_sigma_rad.x()), am(last.zeta_stat_sigma_rad.y()), am(last.zeta_stat_sigma_rad.z()));
   s += fmt::format("  gyro bias [deg/h]  {:.3f} {:.3f} {:.3f}  (1 sigma {:.3f} {:.3f} {:.3f})\n",
                    last.gyro_bias_b_radps.x() / dph, last.gyro_bias_b_radps.y() / dph, last.gyro_bias_b_radps.z() / dph,
                    last.gyro_bias_sigma_b_radps.x() / dph, last.gyro_bias_sigma_b_radps.y() / dph,

@@ -22,13 +22,15 @@
 #include "dds_options.hpp"
 #include "signals.hpp"
 #include "supervisor.hpp"
+#include "tadds/config/installation.hpp"
+#include "tadds/config/tuning.hpp"
 #include "tadds/core/error.hpp"
+#include "tadds/core/files.hpp"
 #include "tadds/dds/alignment_node.hpp"
 #include "tadds/dds/convert.hpp"
 #include "tadds/dds/publishers.hpp"
 #include "tadds/latency/stats.hpp"
 #include "tadds/sim/simulate.hpp"
-#include "tadds/study/tuning.hpp"
 
 namespace tadds::cli {
 namespace {
@@ -92,8 +94,17 @@ int run_pipeline(PipelineOptions o) {
   if (o.placement == "ipc") {
     std::error_code ec;
     const std::string exe = std::filesystem::read_symlink("/proc/self/exe", ec).string();
+    // The child knows what any aligner knows: the installation, as a file.
+    const std::string inst_path =
+        (std::filesystem::temp_directory_path() / ("tadds-latency-pipeline-" + tag + "-installation.yaml")).string();
+    core::write_file_atomic(inst_path, config::installation_to_yaml(sc.installation), "installation");
     std::vector<std::string> argv = {exe,
                                      "align",
+                                     "--installation",
+                                     inst_path,
+                                     "--calibration",
+                                     "",
+                                     "--no-resume",
                                      "--qos-imu-reader",
                                      o.dds.profiles.imu_reader,
                                      "--qos-nav-reader",
@@ -112,10 +123,10 @@ int run_pipeline(PipelineOptions o) {
     dds::AlignmentNodeConfig cfg;
     cfg.topics = o.dds.topics;
     cfg.profiles = o.dds.profiles;
-    cfg.config_for = [&](std::uint32_t id) -> std::optional<pipeline::AlignerConfig> {
-      if (id != sc.simu[0].sensor_id) return std::nullopt;
-      return study::aligner_config_for(sc, 0, filter::parse_variant(o.variant.c_str()));
-    };
+    cfg.installation = sc.installation;
+    for (auto& st : cfg.installation.stations) st.filter.model = o.variant;
+    cfg.sensor_ids = {sc.simu[0].sensor_id};
+    cfg.resume = false;
     node = std::make_unique<dds::AlignmentNode>(qos, o.dds.domain, cfg);
   }
   if (!mins.writer().wait_for_readers(1, std::chrono::seconds(15)) ||
@@ -218,8 +229,12 @@ void register_latency_pipeline(CLI::App& latency, Context& ctx) {
   sub->add_option("--placement", o->placement, "alignment participant: ipc (a `tadds align` process) or inproc")
       ->check(CLI::IsMember({"ipc", "inproc"}))
       ->capture_default_str();
-  sub->add_option("--variant", o->variant, "filter variant (vatt-wavelet: the denoiser delay is subtracted)")
-      ->check(CLI::IsMember({"v", "vatt", "vatt-wavelet"}))
+  sub->add_option("--variant", o->variant,
+                  "filter model: " + config::model_names() + " (vatt-wavelet: the denoiser delay is subtracted)")
+      ->check([](const std::string& v) {
+        config::model_choice(v);
+        return std::string();
+      })
       ->capture_default_str();
   sub->add_option("--duration", o->duration_s, "seconds of flight published at 200 Hz (at most 96)")
       ->capture_default_str();

@@ -17,6 +17,8 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "tadds/config/calibration.hpp"
+#include "tadds/config/tuning.hpp"
 #include "tadds/core/error.hpp"
 #include "tadds/core/units.hpp"
 #include "tadds/io/csv.hpp"
@@ -43,6 +45,8 @@ struct McOptions {
   double propagation_step_s = 0.0;  // covariance propagation step (0: every SIMU sample)
   bool plots = true;
   std::string python = "/usr/bin/python3";
+  bool warm_start = false;
+  double warm_start_inflation = config::kWarmStartInflation;
 };
 
 std::vector<std::string> split(const std::string& s) {
@@ -74,7 +78,7 @@ void write_table5(const MonteCarloResult& r, const std::string& path) {
   // variant and quantity are written as their index (the CSV is numeric); the legend is in the comments
   std::vector<std::string> comments = {"Table 5 (paper) with our numbers: attitude errors over the runs, arcmin",
                                        "quantity: 0 = phi (SIMU attitude error, n), 1 = zeta (mounting, vs static + "
-                                       "flexure, b), 2 = zeta_stat (mounting vs its static part, b)"};
+                                       "flexure, b), 2 = zeta_stat (the static part, the boresight, b)"};
   for (std::size_t v = 0; v < r.runs.size(); ++v) {
     comments.push_back(fmt::format("variant {} = {}", v, r.config.variants[v].name));
   }
@@ -173,10 +177,14 @@ std::string summary_markdown(const MonteCarloResult& r, double wall_s, const McO
   s += fmt::format("# Monte Carlo study: {} runs, scenario {}\n\n", r.config.runs, r.config.scenario.source);
   s += fmt::format(
       "Seeds {}..{}, {} s of flight, velocity match at {} Hz, attitude match at {} Hz, covariance propagation "
-      "every {}, estimates evaluated at {} Hz. Wall time {:.2f} s.\n\n",
+      "every {}, estimates evaluated at {} Hz{}. Wall time {:.2f} s.\n\n",
       r.config.first_seed, r.config.first_seed + r.config.runs - 1, r.duration_s, o.vel_rate_hz, o.att_rate_hz,
       o.propagation_step_s > 0.0 ? fmt::format("{} s", o.propagation_step_s) : std::string("SIMU sample"),
-      r.config.eval_rate_hz, wall_s);
+      r.config.eval_rate_hz,
+      r.config.warm_start ? fmt::format("; warm start from an earlier flight's calibration (1-sigma x{:g})",
+                                        r.config.warm_start_inflation)
+                          : std::string(""),
+      wall_s);
   s += "Attitude-misalignment estimation error (paper Table 5): SIMU attitude error phi (n frame: north, east, down), "
        "mean and RMS over the runs [arcmin], and the filter's RMS 1-sigma.\n\n";
   s += "| variant | t [s] | mean N | mean E | mean D | RMS N | RMS E | RMS D | sigma N | sigma E | sigma D |\n";
@@ -198,6 +206,12 @@ std::string summary_markdown(const MonteCarloResult& r, double wall_s, const McO
   s += "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (std::size_t v = 0; v < r.runs.size(); ++v) {
     for (double t : table_times(r)) s += row(v, Quantity::kZeta, t);
+  }
+  s += "\nStatic mounting misalignment zeta_stat (the boresight; SIMU axes x, y, z) [arcmin]:\n\n";
+  s += "| variant | t [s] | mean x | mean y | mean z | RMS x | RMS y | RMS z | sigma x | sigma y | sigma z |\n";
+  s += "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (std::size_t v = 0; v < r.runs.size(); ++v) {
+    for (double t : table_times(r)) s += row(v, Quantity::kZetaStat, t);
   }
   s += "\nGyro drift estimation error, RMS over the runs [deg/h] (filter RMS 1-sigma in brackets):\n\n";
   s += "| variant | t [s] | x | y | z |\n|---|---:|---:|---:|---:|\n";
@@ -320,20 +334,18 @@ int run_montecarlo(const McOptions& o) {
   c.first_seed = o.seed;
   c.threads = o.threads;
   c.eval_rate_hz = o.eval_rate_hz;
+  c.warm_start = o.warm_start;
+  c.warm_start_inflation = o.warm_start_inflation;
   const std::vector<std::string> names = split(o.variants);
-  if (names.empty()) {
-    throw Error("--variants: give at least one of v, vatt, vatt-wavelet, vatt-rw, vatt18, vatt24, vatt30");
-  }
+  if (names.empty()) throw Error("--variants: give at least one of " + config::model_names());
   if (!(o.vel_rate_hz > 0.0) || !(o.att_rate_hz > 0.0)) throw Error("--vel-rate and --att-rate must be > 0");
   if (!(o.propagation_step_s >= 0.0)) throw Error("--propagation-step must be >= 0");
-  for (const auto& n : names) {
-    c.variants.push_back(study::variant_spec(n));
-    c.variants.back().tuning.att_update_hz = o.att_rate_hz;
-  }
-  const double vel_rate_hz = o.vel_rate_hz, step_s = o.propagation_step_s;
-  c.customize = [vel_rate_hz, step_s](pipeline::AlignerConfig& a) {
-    a.vel_update_hz = vel_rate_hz;
-    a.propagation_step_s = step_s;
+  for (const auto& n : names) c.variants.push_back(study::variant_spec(n));
+  const double vel_rate_hz = o.vel_rate_hz, att_rate_hz = o.att_rate_hz, step_s = o.propagation_step_s;
+  c.settings = [=](config::FilterSettings& f) {
+    f.vel_rate_hz = vel_rate_hz;
+    f.att_rate_hz = att_rate_hz;
+    f.propagation_step_s = step_s;
   };
   std::filesystem::create_directories(o.out_dir);
 
@@ -400,11 +412,14 @@ void register_montecarlo(CLI::App& app, Context& ctx) {
   sub->add_option("--scenario", o->scenario_path, "Scenario file (default: the built-in default scenario)");
   sub->add_option("--runs", o->runs, "Number of runs (seeds seed .. seed+runs-1)")->capture_default_str();
   sub->add_option("--variants", o->variants,
-                  "Comma-separated: v, vatt, vatt-wavelet; also vatt-rw (the paper's random-walk flexure), "
-                  "vatt18 (the 18-state model on raw data), vatt24 (V&ATT with the second-order angular flexure) "
-                  "and vatt30 (vatt24 plus the lever arm's linear flexure as states)")
+                  "Comma-separated filter models: v, vatt, vatt-wavelet (the paper's); also vatt-rw (the paper's "
+                  "random-walk flexure), vatt18 (the 18-state model on raw data), vatt24 (V&ATT with the "
+                  "second-order angular flexure) and vatt30 (vatt24 plus the lever arm's linear flexure as states)")
       ->capture_default_str();
-  sub->add_option("--vel-rate", o->vel_rate_hz, "Velocity-matching rate [Hz]")->capture_default_str();
+  sub->add_option("--vel-rate", o->vel_rate_hz,
+                  "Velocity-matching rate [Hz] (the study runs at the paper's rates, whatever the installation's "
+                  "filter section says)")
+      ->capture_default_str();
   sub->add_option("--att-rate", o->att_rate_hz, "Attitude-matching rate [Hz]")->capture_default_str();
   sub->add_option("--propagation-step", o->propagation_step_s, "Covariance propagation step [s] (0: every sample)")
       ->capture_default_str();
@@ -414,6 +429,12 @@ void register_montecarlo(CLI::App& app, Context& ctx) {
   sub->add_option("--out", o->out_dir, "Output directory")->capture_default_str();
   sub->add_option("--python", o->python, "Python 3 with matplotlib for the plots")->capture_default_str();
   sub->add_flag("!--no-plots", o->plots, "Write the CSV files and the summary only");
+  sub->add_flag("--warm-start", o->warm_start,
+                "Each run starts from the calibration of an earlier flight of the same aircraft (its true static "
+                "mounting and lever arm, other sensor errors and noise), not from the installation's tolerances");
+  sub->add_option("--warm-start-inflation", o->warm_start_inflation, "Factor on the calibration's 1-sigma")
+      ->check(CLI::Range(1.0, 100.0))
+      ->capture_default_str();
   sub->callback([o, &ctx] { ctx.exit_code = run_montecarlo(*o); });
 }
 

@@ -29,6 +29,9 @@ void register_simu(CLI::App& app, Context& ctx) {
   register_without_dds(app, ctx, "simu", "Publish SIMU ImuSample");
 }
 
+void register_record(CLI::App& app, Context& ctx) {
+  register_without_dds(app, ctx, "record", "Record the tadds topics into files");
+}
 void register_run(CLI::App& app, Context& ctx) {
   register_without_dds(app, ctx, "run", "The all-in-one demo (MINS, SIMU and alignment as processes)");
 }

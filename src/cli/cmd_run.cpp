@@ -28,7 +28,10 @@
 #include "scenario_source.hpp"
 #include "signals.hpp"
 #include "supervisor.hpp"
+#include "tadds/config/installation.hpp"
+#include "tadds/config/tuning.hpp"
 #include "tadds/core/error.hpp"
+#include "tadds/core/files.hpp"
 #include "tadds/core/units.hpp"
 #include "tadds/dds/convert.hpp"
 #include "tadds/dds/participant.hpp"
@@ -41,13 +44,14 @@ namespace {
 struct RunOptions {
   ScenarioChoice scenario;
   std::string speed = "4";
-  std::string variant = "vatt";
+  std::optional<std::string> variant;  ///< filter model (default: the installation's)
   std::string out_dir = "tadds-run";
   double mins_wait_s = 0.0;  ///< 0: max(1 s, speed / 2 s)
   bool reliable = false;
   bool plots = true;
   std::string python = "/usr/bin/python3";
   double timeout_s = 600.0;
+  std::string record_dir;  ///< also record the topics (`tadds record`) into this directory
   DdsOptions dds;
 };
 
@@ -119,6 +123,16 @@ int run_run(const RunOptions& o) {
   const double mins_wait = o.mins_wait_s > 0.0 ? o.mins_wait_s : (speed == 0.0 ? 1e6 : std::max(1.0, speed / 2.0));
   const std::filesystem::path dir(o.out_dir);
   std::filesystem::create_directories(dir);
+  // The states of an earlier run in this directory are outputs, not inputs of this one.
+  for (const auto& f : std::filesystem::directory_iterator(dir)) {
+    const std::string n = f.path().filename().string();
+    if ((n.rfind("align_", 0) == 0 && f.path().extension() == ".csv") || n == "calibration.yaml")
+      std::filesystem::remove(f.path());
+  }
+  // The alignment participant knows what an integrator's would: the installation, as a file.
+  const std::string installation_file = (dir / "installation.yaml").string();
+  core::write_file_atomic(installation_file, config::installation_to_yaml(sc.installation), "installation");
+  const std::string model = o.variant ? *o.variant : sc.installation.stations.front().filter.model;
 
   // Truth for the progress display and the summary (the children simulate the same flight).
   std::cout << fmt::format("tadds run: scenario {} ({}), seed {}, {} SIMU, speed {}, domain {}, run directory {}\n",
@@ -157,17 +171,28 @@ int run_run(const RunOptions& o) {
   const std::string nav_w = o.reliable ? "tadds.nav.lossless.writer" : o.dds.profiles.nav_writer;
   const std::string nav_r = o.reliable ? "tadds.nav.lossless.reader" : o.dds.profiles.nav_reader;
   const auto common = dds_args(o.dds);
-  std::vector<std::string> align = {
-      exe,       "align",       "--exit-when-done",           "--out-dir",        dir.string(), "--variant",
-      o.variant, "--mins-wait", fmt::format("{}", mins_wait), "--qos-imu-reader", imu_r,        "--qos-nav-reader",
-      nav_r};
-  const auto align_scenario = scenario_args(o, false);
+  std::vector<std::string> align = {exe,
+                                    "align",
+                                    "--installation",
+                                    installation_file,
+                                    "--exit-when-done",
+                                    "--no-resume",
+                                    "--out-dir",
+                                    dir.string(),
+                                    "--mins-wait",
+                                    fmt::format("{}", mins_wait),
+                                    "--qos-imu-reader",
+                                    imu_r,
+                                    "--qos-nav-reader",
+                                    nav_r};
+  if (o.variant) align.insert(align.end(), {"--variant", *o.variant});
   align.insert(align.end(), common.begin(), common.end());
-  align.insert(align.end(), align_scenario.begin(), align_scenario.end());
   const double start_at =
       std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count() + 3.0;
   auto publisher = [&](const std::string& role, const std::string& writer_flag, const std::string& profile) {
-    std::vector<std::string> a = {exe, role, "--speed", o.speed, "--wait-readers", "1", writer_flag, profile};
+    // The publishers start when every reader of theirs is there: the aligner, and the recorder.
+    const std::string readers = o.record_dir.empty() ? "1" : "2";
+    std::vector<std::string> a = {exe, role, "--speed", o.speed, "--wait-readers", readers, writer_flag, profile};
     if (speed > 0.0) a.insert(a.end(), {"--start-at", fmt::format("{:.6f}", start_at)});
     a.insert(a.end(), common.begin(), common.end());
     const auto sa = scenario_args(o, true);
@@ -178,6 +203,12 @@ int run_run(const RunOptions& o) {
   ScopedStopSignals signals;
   Supervisor sup;
   const std::size_t i_align = sup.spawn("align", align, (dir / "align.log").string());
+  if (!o.record_dir.empty()) {
+    std::vector<std::string> rec = {
+        exe, "record", "--out", o.record_dir, "--exit-when-done", "--qos-imu-reader", imu_r, "--qos-nav-reader", nav_r};
+    rec.insert(rec.end(), common.begin(), common.end());
+    sup.spawn("record", rec, (dir / "record.log").string());
+  }
   const std::size_t i_mins =
       sup.spawn("mins", publisher("mins", "--qos-nav-writer", nav_w), (dir / "mins.log").string());
   const std::size_t i_simu =
@@ -230,8 +261,8 @@ int run_run(const RunOptions& o) {
   // Every child ended with 0. Give our reader a moment for the final (transient-local) states.
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
 
-  std::cout << fmt::format("\nSummary after {:.1f} s of flight (scenario {}, variant {}, seed {}):\n", duration_s,
-                           sc.name, o.variant, seed);
+  std::cout << fmt::format("\nSummary after {:.1f} s of flight (scenario {}, model {}, seed {}):\n", duration_s,
+                           sc.name, model, seed);
   std::cout << fmt::format("{:>6} {:>14} {:>26} {:>23} {:>22} {:>22}  {}\n", "SIMU", "name", "zeta err x y z [arcmin]",
                            "zeta 1σ x y z [arcmin]", "gyro bias err [°/h]", "accel bias err [µg]", "health");
   std::lock_guard<std::mutex> lk(mu);
@@ -254,8 +285,10 @@ int run_run(const RunOptions& o) {
                              arcmin3(e.zeta_sigma_rad, "{:6.2f}"), dg.x(), dg.y(), dg.z(), da.x(), da.y(), da.z(),
                              health_text(e.health));
   }
-  std::cout << fmt::format("States: {}/align_<id>.csv; truth: truth_<id>.csv; logs: align.log, mins.log, simu.log\n",
-                           dir.string());
+  std::cout << fmt::format(
+      "States: {}/align_<id>.csv; calibration: calibration.yaml; truth: truth_<id>.csv; logs: align.log, mins.log, "
+      "simu.log\n",
+      dir.string());
   if (o.plots && !ids.empty()) {
     const std::string script = (dir / "plot_run.py").string();
     std::ofstream(script) << kPlotScript;
@@ -285,9 +318,12 @@ void register_run(CLI::App& app, Context& ctx) {
   sub->add_option("--seed", o->scenario.seed, "random seed (default: the scenario's own)");
   sub->add_option("--speed", o->speed, "pace: factor of real time (1 = real time) or 'max' (with --reliable)")
       ->capture_default_str();
-  sub->add_option("--variant", o->variant, "filter variant")
-      ->check(CLI::IsMember({"v", "vatt", "vatt-wavelet"}))
-      ->capture_default_str();
+  sub->add_option("--variant", o->variant,
+                  "filter model (default: the installation's, vatt30 for the built-in one): " + config::model_names())
+      ->check([](const std::string& v) {
+        config::model_choice(v);
+        return std::string();
+      });
   sub->add_option("--out", o->out_dir, "run directory (logs, states, truth, plots)")->capture_default_str();
   sub->add_option("--mins-wait", o->mins_wait_s, "alignment's wait for MINS data [s of SIMU time] (0: from --speed)")
       ->capture_default_str();
@@ -298,6 +334,9 @@ void register_run(CLI::App& app, Context& ctx) {
   sub->add_option("--python", o->python, "Python 3 with matplotlib for the plots")->capture_default_str();
   sub->add_option("--timeout", o->timeout_s, "give up (and stop the children) after this many seconds")
       ->capture_default_str();
+  sub->add_option("--record", o->record_dir,
+                  "also record the topics with `tadds record` into this directory (the files `tadds align --offline` "
+                  "and `tadds mins/simu --replay` read)");
   add_dds_options(*sub, o->dds);
   // The IMU link's profiles, e.g. tadds.imu.writer/.reader (with the DDS deadline). --reliable
   // chooses its own and does not mix with these.

@@ -7,7 +7,9 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "tadds/config/installation.hpp"
 #include "tadds/core/error.hpp"
+#include "tadds/core/files.hpp"
 #include "tadds/io/imu_csv.hpp"
 #include "tadds/io/nav_csv.hpp"
 #include "tadds/io/sim_csv.hpp"
@@ -51,6 +53,11 @@ int run_simulate(const SimulateArgs& a) {
     return written.back();
   };
 
+  // What the filter may know, apart from the truth: `tadds align --installation DIR/installation.yaml`.
+  core::write_file_atomic(path("installation.yaml"),
+                          "# " + comments[0] + "\n# the installation of the scenario, without its truth\n" +
+                              config::installation_to_yaml(sc.installation),
+                          "installation");
   {
     std::ofstream y(path("scenario.yaml"));
     y << "# " << comments[0] << "\n# every field of the scenario as run (tadds simulate --scenario this-file)\n"

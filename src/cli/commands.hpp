@@ -19,6 +19,7 @@ void register_montecarlo(CLI::App& app, Context& ctx);
 void register_mins(CLI::App& app, Context& ctx);
 void register_simu(CLI::App& app, Context& ctx);
 void register_run(CLI::App& app, Context& ctx);
+void register_record(CLI::App& app, Context& ctx);
 void register_latency(CLI::App& app, Context& ctx);
 /// `tadds latency pipeline`, added under the latency subcommand (DDS builds).
 void register_latency_pipeline(CLI::App& latency, Context& ctx);

@@ -50,6 +50,7 @@ int main(int argc, char** argv) {
   register_mins(app, ctx);
   register_simu(app, ctx);
   register_run(app, ctx);
+  register_record(app, ctx);
   register_latency(app, ctx);
   register_echo(app, ctx);
   register_selftest(app, ctx);

@@ -12,13 +12,14 @@
 #include <string>
 
 #include "cli_test_util.hpp"
+#include "tadds/config/calibration.hpp"
+#include "tadds/config/tuning.hpp"
 #include "tadds/core/units.hpp"
 #include "tadds/io/csv.hpp"
 #include "tadds/io/imu_csv.hpp"
 #include "tadds/io/nav_csv.hpp"
 #include "tadds/pipeline/aligner.hpp"
 #include "tadds/sim/simulate.hpp"
-#include "tadds/study/tuning.hpp"
 
 using namespace tadds;
 namespace fs = std::filesystem;
@@ -33,18 +34,13 @@ Cmd run(const std::string& args) {
   return test::run_tadds(args);
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using test::slurp;
 
 /// A 43 s flight (straight leg and the first turn) of the default scenario, as files.
 struct Files {
   sim::Scenario scenario;
   sim::SimResult sim;
-  fs::path dir, nav, imu, scenario_file;
+  fs::path dir, nav, imu, scenario_file, installation_file;
 };
 
 const Files& files() {
@@ -57,6 +53,8 @@ const Files& files() {
     x.nav = x.dir / "nav.csv";
     x.imu = x.dir / "imu.csv";
     x.scenario_file = x.dir / "scenario.yaml";
+    x.installation_file = x.dir / "installation.yaml";
+    std::ofstream(x.installation_file) << config::installation_to_yaml(x.scenario.installation);
     io::write_nav_csv(x.nav.string(), x.sim.mins);
     io::write_imu_csv(x.imu.string(), x.sim.simu[0].imu);
     std::ofstream(x.scenario_file) << sim::scenario_to_yaml(x.scenario);
@@ -68,7 +66,9 @@ const Files& files() {
 /// The same alignment in process, from the samples written to the files.
 pipeline::AlignmentEstimate in_process(const std::string& variant) {
   const Files& f = files();
-  pipeline::Aligner a(study::aligner_config_for(f.scenario, 0, filter::parse_variant(variant.c_str())));
+  config::Installation inst = f.scenario.installation;
+  inst.stations[0].filter.model = variant;
+  pipeline::Aligner a(config::aligner_config(inst, 1));
   const auto nav = io::read_nav_csv(f.nav.string());
   const auto imu = io::read_imu_csv(f.imu.string());
   pipeline::AlignmentEstimate last;
@@ -106,26 +106,108 @@ TEST(CliAlign, OfflineEqualsTheInProcessAlignerToTheLastBit) {
   }
 }
 
-TEST(CliAlign, WingFlexureModelsRunOfflineAndAreVAttOnly) {
+TEST(CliAlign, WingFlexureModelsRunOffline) {
   const Files& f = files();
-  for (const std::string flex : {"gm2", "wing"}) {
-    const fs::path out = f.dir / ("state_" + flex + ".csv");
+  for (const std::string model : {"vatt24", "vatt30"}) {
+    const fs::path out = f.dir / ("state_" + model + ".csv");
     const Cmd c =
         run("align --offline --mins " + f.nav.string() + " --simu " + f.imu.string() + " --out " + out.string() +
-            " --variant vatt --flex " + flex + " --vel-rate 5 --scenario " + f.scenario_file.string());
+            " --variant " + model + " --vel-rate 5 --installation " + f.installation_file.string());
     ASSERT_EQ(c.rc, 0) << c.out;
     const auto row = last_row(out);
     const core::Vec3 zeta_true = f.sim.simu[0].truth.back().zeta_stat_rad + f.sim.simu[0].truth.back().zeta_flex_rad;
     const core::Vec3 zeta(row.at("zeta_x_rad"), row.at("zeta_y_rad"), row.at("zeta_z_rad"));
     const core::Vec3 sig(row.at("zeta_sigma_x_rad"), row.at("zeta_sigma_y_rad"), row.at("zeta_sigma_z_rad"));
-    EXPECT_LT((zeta - zeta_true).norm(), 4.0 * sig.norm()) << flex;
-    EXPECT_LT(sig.maxCoeff(), units::arcmin(1.0)) << flex;  // converged after one turn
-    EXPECT_GT(row.at("vel_updates"), 5.0 * 40) << flex;     // the 5 Hz velocity match ran
+    EXPECT_LT((zeta - zeta_true).norm(), 4.0 * sig.norm()) << model;
+    EXPECT_LT(sig.maxCoeff(), units::arcmin(1.0)) << model;  // converged after one turn
+    EXPECT_GT(row.at("vel_updates"), 5.0 * 40) << model;     // the 5 Hz velocity match ran
+    // the static part (the boresight) is reported apart, with a σ of its own
+    const core::Vec3 stat(row.at("zeta_stat_x_rad"), row.at("zeta_stat_y_rad"), row.at("zeta_stat_z_rad"));
+    EXPECT_LT((stat - f.sim.simu[0].zeta_stat_rad).norm(), 4.0 * sig.norm()) << model;
   }
   const Cmd bad = run("align --offline --mins " + f.nav.string() + " --simu " + f.imu.string() + " --out " +
-                      (f.dir / "x.csv").string() + " --variant v --flex wing --scenario " + f.scenario_file.string());
-  EXPECT_EQ(bad.rc, 1);
-  EXPECT_NE(bad.out.find("--flex wing"), std::string::npos) << bad.out;
+                      (f.dir / "x.csv").string() + " --variant wing --installation " + f.installation_file.string());
+  EXPECT_NE(bad.rc, 0);
+  EXPECT_NE(bad.out.find("--variant"), std::string::npos) << bad.out;
+}
+
+TEST(CliAlign, CalibrationIsWrittenAndWarmStartsTheNextAlignment) {
+  const Files& f = files();
+  const fs::path d = tmp_dir("cli_align_cal");
+  const std::string common = "align --offline --mins " + f.nav.string() + " --simu " + f.imu.string() +
+                             " --installation " + f.installation_file.string();
+  const Cmd a = run(common + " --out " + (d / "cold.csv").string());
+  ASSERT_EQ(a.rc, 0) << a.out;
+  ASSERT_TRUE(fs::exists(d / "calibration.yaml")) << a.out;  // next to --out
+  const config::Calibration cal = config::load_calibration((d / "calibration.yaml").string());
+  ASSERT_EQ(cal.stations.size(), 1u);
+  const auto cold = last_row(d / "cold.csv");
+  EXPECT_EQ(cal.stations[0].zeta_stat_rad.x(), cold.at("zeta_stat_x_rad"));
+  EXPECT_EQ(cal.stations[0].zeta_stat_sigma_rad.z(), cold.at("zeta_stat_sigma_z_rad"));
+  EXPECT_NEAR(cal.stations[0].aligned_s, 43.0, 0.1);
+
+  const Cmd b = run(common + " --out " + (d / "warm.csv").string() + " --warm-start " +
+                    (d / "calibration.yaml").string() + " --calibration " + (d / "cal2.yaml").string());
+  ASSERT_EQ(b.rc, 0) << b.out;
+  const auto warm = last_row(d / "warm.csv");
+  EXPECT_TRUE(static_cast<std::uint32_t>(warm.at("health")) & pipeline::kHealthWarmStart);
+  EXPECT_FALSE(static_cast<std::uint32_t>(cold.at("health")) & pipeline::kHealthWarmStart);
+  // the same data again with the first result as the prior: at least as sure, and the same answer
+  for (const char* ax : {"x", "y", "z"}) {
+    const std::string sk = std::string("zeta_stat_sigma_") + ax + "_rad", zk = std::string("zeta_stat_") + ax + "_rad";
+    EXPECT_LE(warm.at(sk), cold.at(sk) * 1.001) << ax;
+    EXPECT_LT(std::fabs(warm.at(zk) - cold.at(zk)), 3.0 * cold.at(sk)) << ax;
+  }
+  EXPECT_TRUE(fs::exists(d / "cal2.yaml"));
+  // a calibration of a station the installation does not have is named
+  std::ofstream(d / "other.yaml") << "stations:\n  - {sensor_id: 9, mounting_rpy_deg: 0, zeta_arcmin: 0, "
+                                     "zeta_sigma_arcmin: 1, lever_arm_m: 0, lever_arm_error_m: 0, "
+                                     "lever_arm_error_sigma_m: 0.01}\n";
+  const Cmd c = run(common + " --out " + (d / "x.csv").string() + " --warm-start " + (d / "other.yaml").string());
+  EXPECT_EQ(c.rc, 1);
+  EXPECT_NE(c.out.find("calibrates sensor_id 9"), std::string::npos) << c.out;
+}
+
+TEST(CliAlign, AFlightTheProjectDidNotGenerateAlignsWithOnlyAnInstallationFile) {
+  // A newcomer's own data: a turntable flight written by an independent numpy script (closed-form
+  // increments), and an installation file written by hand. Nothing else is given to tadds.
+  const fs::path d = tmp_dir("cli_align_own_data");
+  const std::string py =
+      "/usr/bin/python3 " + std::string(TADDS_SOURCE_DIR) + "/tests/cli/turntable_flight.py " + d.string() + " 2>&1";
+  ASSERT_EQ(std::system(py.c_str()), 0) << "needs /usr/bin/python3 with numpy (Debian: python3-numpy)";
+  std::ofstream(d / "aircraft.yaml") << R"(name: turntable
+mins: {rate_hz: 100}
+stations:
+  - sensor_id: 5
+    name: pod
+    rate_hz: 200
+    lever_arm_m: [0, 0, 0]
+    lever_arm_sigma_m: 0.01
+    mounting_rpy_deg: [0, 0, 90]
+    mounting_sigma_deg: 1
+    grade: {accel_bias_ug: 100, accel_noise_ug_rthz: 50, gyro_bias_dph: 0.5, gyro_noise_dph_rthz: 1.8}
+    structure: {model: rigid}
+)";
+  const Cmd c =
+      run("align --offline --installation " + (d / "aircraft.yaml").string() + " --mins " + (d / "mins.csv").string() +
+          " --simu " + (d / "simu.csv").string() + " --out " + (d / "state.csv").string());
+  ASSERT_EQ(c.rc, 0) << c.out;
+  EXPECT_NE(c.out.find("0 rows skipped"), std::string::npos) << c.out;
+  std::ifstream t(d / "truth.txt");
+  core::Vec3 zeta;
+  t >> zeta.x() >> zeta.y() >> zeta.z();
+  const auto row = last_row(d / "state.csv");
+  EXPECT_TRUE(static_cast<std::uint32_t>(row.at("health")) & pipeline::kHealthConverged) << row.at("health");
+  for (const char* a : {"x", "y", "z"}) {
+    const double est = row.at(std::string("zeta_stat_") + a + "_rad"),
+                 sig = row.at(std::string("zeta_stat_sigma_") + a + "_rad");
+    const double truth = zeta[a[0] - 'x'];
+    EXPECT_LT(sig, units::arcmin(1.0)) << a;
+    EXPECT_LT(std::fabs(est - truth), 3.0 * sig)
+        << a << ": " << units::to_arcmin(est) << "' vs the true " << units::to_arcmin(truth) << "' (1 sigma "
+        << units::to_arcmin(sig) << "')";
+  }
+  EXPECT_TRUE(fs::exists(d / "calibration.yaml"));
 }
 
 TEST(CliAlign, BadRowsAreSkippedWithAMessageAndChangeNothing) {
@@ -173,19 +255,34 @@ TEST(CliAlign, BadRowsAreSkippedWithAMessageAndChangeNothing) {
 }
 
 TEST(CliAlign, BadArgumentsAndMissingFilesAreNamed) {
-  // Live mode: an id that is not a station of the scenario is named (without DDS: says so).
-  const Cmd c = run("align --sensor-id 42 --duration 0.1");
-  EXPECT_NE(c.rc, 0);
-  EXPECT_TRUE(c.out.find("sensor_id 42") != std::string::npos || c.out.find("TADDS_WITH_DDS=OFF") != std::string::npos)
-      << c.out;
-  const Cmd m = run("align --offline --mins a.csv");
+  const std::string inst = " --installation " + files().installation_file.string();
+  // Without an installation it refuses, saying what to pass (live and offline).
+  for (const std::string mode : {"--duration 0.1", "--offline --mins a --simu b --out c"}) {
+    const Cmd n = run("align " + mode);
+    EXPECT_EQ(n.rc, 1) << n.out;
+    EXPECT_NE(n.out.find("tadds align needs the installation: --installation FILE"), std::string::npos) << n.out;
+  }
+  // A station id the installation does not have is named, with the ids it has.
+  for (const std::string mode : {"--duration 0.1", "--offline --mins a --simu b --out c"}) {
+    const Cmd c = run("align --sensor-id 42 " + mode + inst);
+    EXPECT_EQ(c.rc, 1) << c.out;
+    EXPECT_NE(c.out.find("no station with sensor_id 42 (it has sensor_id 1)"), std::string::npos) << c.out;
+  }
+  const Cmd m = run("align --offline --mins a.csv" + inst);
   EXPECT_NE(m.rc, 0);
-  const Cmd e = run("align --offline --mins /nonexistent.csv --simu b --out " + (files().dir / "x.csv").string());
+  const Cmd e =
+      run("align --offline --mins /nonexistent.csv --simu b --out " + (files().dir / "x.csv").string() + inst);
   EXPECT_EQ(e.rc, 1);
   EXPECT_NE(e.out.find("/nonexistent.csv"), std::string::npos) << e.out;
-  const Cmd d = run("align --imu-deadline-periods -1 --duration 0.1");
+  const Cmd d = run("align --imu-deadline-periods -1 --duration 0.1" + inst);
   EXPECT_NE(d.rc, 0);
   EXPECT_NE(d.out.find("--imu-deadline-periods"), std::string::npos) << d.out;
+  const Cmd both = run("align --duration 0.1 --scenario " + files().scenario_file.string() + inst);
+  EXPECT_EQ(both.rc, 1);
+  EXPECT_NE(both.out.find("not both"), std::string::npos) << both.out;
+  const Cmd typo = run("align --duration 0.1 --installation " + (files().dir / "nope.yaml").string());
+  EXPECT_EQ(typo.rc, 1);
+  EXPECT_NE(typo.out.find("nope.yaml: cannot open installation file"), std::string::npos) << typo.out;
 }
 
 TEST(CliMonteCarlo, SameBytesWhateverTheThreadCountAndPlotsDrawn) {

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "cli_test_util.hpp"
+#include "tadds/io/csv.hpp"
 
 namespace fs = std::filesystem;
 
@@ -48,7 +49,8 @@ TEST(EndToEnd, RunOverDdsAsProcessesEqualsOfflineTo1e9) {
   const fs::path d = tmp_dir("e2e_run");
   const Cmd sim = run("simulate --seed 5 --out " + (d / "sim").string());
   ASSERT_EQ(sim.rc, 0) << sim.out;
-  const Cmd off = run("align --offline --mins-wait 1000000 --mins " + (d / "sim" / "mins_nav.csv").string() +
+  const Cmd off = run("align --offline --mins-wait 1000000 --installation " +
+                      (d / "sim" / "installation.yaml").string() + " --mins " + (d / "sim" / "mins_nav.csv").string() +
                       " --simu " + (d / "sim" / "simu_1_imu.csv").string() + " --out " + (d / "offline.csv").string());
   ASSERT_EQ(off.rc, 0) << off.out;
   const Cmd live =
@@ -66,6 +68,133 @@ TEST(EndToEnd, RunOverDdsAsProcessesEqualsOfflineTo1e9) {
     EXPECT_NEAR(a.at(col), v, 1e-9) << col;
   }
   EXPECT_GT(a.at("vel_updates"), 90.0);
+  // the integrator's outputs: the installation the aligner was given, the calibration it wrote
+  EXPECT_TRUE(fs::exists(d / "run" / "installation.yaml"));
+  EXPECT_TRUE(fs::exists(d / "run" / "calibration.yaml"));
+}
+
+TEST(EndToEnd, RecordedRunAlignedOfflineEqualsTheLiveStates) {
+  // `tadds run` with `tadds record` beside it, then `tadds align --offline` on the recording with
+  // the same installation: the same states as the live aligner published, to 1e-9.
+  const fs::path d = tmp_dir("e2e_record");
+  const Cmd live = run("run --reliable --speed max --no-plots --seed 9 --timeout 300 --out " + (d / "run").string() +
+                       " --record " + (d / "rec").string() + dds_args());
+  ASSERT_EQ(live.rc, 0) << live.out;
+  for (const char* f : {"mins_nav.csv", "simu_1_imu.csv", "align_1.csv"}) ASSERT_TRUE(fs::exists(d / "rec" / f)) << f;
+  const Cmd off = run("align --offline --mins-wait 1000000 --installation " +
+                      (d / "run" / "installation.yaml").string() + " --mins " + (d / "rec" / "mins_nav.csv").string() +
+                      " --simu " + (d / "rec" / "simu_1_imu.csv").string() + " --out " + (d / "offline.csv").string());
+  ASSERT_EQ(off.rc, 0) << off.out;
+  EXPECT_NE(off.out.find("0 rows skipped"), std::string::npos) << off.out;
+  // every recorded state equals the offline one of the same seq
+  tadds::io::CsvReader rec((d / "rec" / "align_1.csv").string()), offl((d / "offline.csv").string());
+  std::map<double, std::vector<double>> by_seq;
+  const std::size_t seq_col = offl.index("seq");
+  while (offl.next()) {
+    std::vector<double> row;
+    for (std::size_t i = 0; i < offl.columns().size(); ++i) row.push_back(offl.get(i));
+    by_seq[row[seq_col]] = row;
+  }
+  ASSERT_EQ(rec.columns(), offl.columns());
+  std::size_t compared = 0;
+  while (rec.next()) {
+    const auto it = by_seq.find(rec.get(seq_col));
+    ASSERT_NE(it, by_seq.end()) << "recorded seq " << rec.get(seq_col) << " not in the offline states";
+    for (std::size_t i = 0; i < rec.columns().size(); ++i)
+      ASSERT_NEAR(rec.get(i), it->second[i], 1e-9) << rec.columns()[i] << " at seq " << rec.get(seq_col);
+    ++compared;
+  }
+  EXPECT_GT(compared, 950u);  // 10 Hz over the 96 s flight
+  EXPECT_EQ(compared, by_seq.size());
+  EXPECT_NE(live.out.find("started align"), std::string::npos);
+  // the recorder's summary: every stream, no gap
+  const std::string rec_log = tadds::test::slurp(d / "run" / "record.log");
+  EXPECT_NE(rec_log.find("simu_1_imu.csv"), std::string::npos) << rec_log;
+}
+
+TEST(EndToEnd, RestartedAlignerResumesFromItsStateFiles) {
+  // The three roles as processes at 2x real time on the default (best-effort) IMU profile; the
+  // aligner is killed (-9) once it has published t = 40 s and started again on the same
+  // --out-dir. It resumes from the last complete row of its file: at t = 60 s its mounting 1σ is
+  // within 20 % of an uninterrupted alignment's (here: the same flight aligned offline). The
+  // samples published while no aligner runs are lost (the restart and its discovery take 1.5-3 s
+  // here, 3-6 s of flight at 2x); measured 1.02 / 1.03 / 1.07 with a 3 s gap (aligned offline
+  // with a 5 s gap: 1.04 / 1.05 / 1.10).
+  const fs::path d = tmp_dir("e2e_resume");
+  ASSERT_EQ(run("simulate --seed 3 --out " + (d / "sim").string()).rc, 0);
+  const std::string inst = (d / "sim" / "installation.yaml").string();
+  const Cmd off = run("align --offline --installation " + inst + " --mins " + (d / "sim" / "mins_nav.csv").string() +
+                      " --simu " + (d / "sim" / "simu_1_imu.csv").string() + " --out " + (d / "offline.csv").string());
+  ASSERT_EQ(off.rc, 0) << off.out;
+
+  const std::string exe = TADDS_CLI, args = dds_args();
+  const auto spawn = [&](const std::string& a, const fs::path& log) {
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      ::execl("/bin/sh", "sh", "-c", ("exec " + exe + " " + a + " > " + log.string() + " 2>&1").c_str(), nullptr);
+      ::_exit(127);
+    }
+    return pid;
+  };
+  const std::string align =
+      "align --installation " + inst + " --exit-when-done --out-dir " + (d / "states").string() + args;
+  const pid_t a1 = spawn(align, d / "align1.log");
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  const double start_at =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count() + 2.0;
+  const std::string pace = " --speed 2 --seed 3 --start-at " + std::to_string(start_at) + args;
+  const pid_t mins = spawn("mins" + pace, d / "mins.log");
+  const pid_t simu = spawn("simu" + pace, d / "simu.log");
+  // Wait for the state file to pass 40 s, then kill -9 the aligner and start it again.
+  const fs::path states = d / "states" / "align_1.csv";
+  bool reached = false;
+  for (int i = 0; i < 1200 && !reached; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (fs::exists(states)) {
+      try {
+        reached = last_row(states).at("t_s") >= 40.0;
+      } catch (const std::exception&) {
+      }
+    }
+  }
+  ASSERT_TRUE(reached) << tadds::test::slurp(d / "align1.log");
+  ::kill(a1, SIGKILL);
+  int st = 0;
+  ::waitpid(a1, &st, 0);
+  const double killed_at = last_row(states).at("t_s");
+  const pid_t a2 = spawn(align, d / "align2.log");
+  for (pid_t p : {mins, simu, a2}) {
+    ASSERT_EQ(::waitpid(p, &st, 0), p);
+    EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << p << "\n" << tadds::test::slurp(d / "align2.log");
+  }
+  const std::string log2 = tadds::test::slurp(d / "align2.log");
+  EXPECT_NE(log2.find("alignment resumed from"), std::string::npos) << log2;
+  // The file goes on where the killed aligner left it: seq continues, the rows after carry WARM_START.
+  tadds::io::CsvReader r(states.string());
+  const std::size_t c_t = r.index("t_s"), c_seq = r.index("seq"), c_h = r.index("health");
+  const std::size_t c_sig[3] = {r.index("zeta_stat_sigma_x_rad"), r.index("zeta_stat_sigma_y_rad"),
+                                r.index("zeta_stat_sigma_z_rad")};
+  double last_seq = -1, sig60[3] = {0, 0, 0};
+  bool resumed_rows = false;
+  while (r.next()) {
+    EXPECT_GT(r.get(c_seq), last_seq);
+    last_seq = r.get(c_seq);
+    const double t = r.get(c_t);
+    if (t > killed_at + 1e-6) resumed_rows = resumed_rows || (static_cast<std::uint32_t>(r.get(c_h)) & 256u);
+    if (std::fabs(t - 60.0) < 1e-6)
+      for (int a = 0; a < 3; ++a) sig60[a] = r.get(c_sig[a]);
+  }
+  EXPECT_TRUE(resumed_rows);
+  tadds::io::CsvReader ref((d / "offline.csv").string());
+  double ref60[3] = {0, 0, 0};
+  while (ref.next())
+    if (std::fabs(ref.get(ref.index("t_s")) - 60.0) < 1e-6)
+      for (int a = 0; a < 3; ++a) ref60[a] = ref.get(ref.index(r.columns()[c_sig[a]]));
+  for (int a = 0; a < 3; ++a) {
+    ASSERT_GT(ref60[a], 0.0);
+    ASSERT_GT(sig60[a], 0.0) << "no state at t = 60 s after the restart";
+    EXPECT_LT(std::fabs(sig60[a] / ref60[a] - 1.0), 0.2) << "axis " << a << ": " << sig60[a] << " vs " << ref60[a];
+  }
 }
 
 TEST(EndToEnd, RunWithTheDdsDeadlineImuProfiles) {
