@@ -101,7 +101,7 @@ TEST(MonteCarlo, TrueModelNeesInsideThe95PercentBandAndWhiteInnovations) {
     }
     const double frac = static_cast<double>(inside) / static_cast<double>(n);
     const int dof = r.runs[v][0].nees_dof;
-    // measured: V 91 % of the instants (mean 15.5 for 15 dof), V&ATT 97 % (18.0 for 18 dof)
+    // measured: V 91 % of the instants (mean 15.6 for 15 dof), V&ATT 97 % (18.0 for 18 dof)
     EXPECT_GE(frac, v == 0 ? 0.85 : 0.93) << r.config.variants[v].name;
     EXPECT_NEAR(mean / dof, 1.0, 0.08) << r.config.variants[v].name;
   }
@@ -164,8 +164,9 @@ TEST(MonteCarlo, WithoutFlexureVAttConvergesFasterThanV) {
 }
 
 TEST(MonteCarlo, WithFlexureFiguresReachedAndSigmaConsistent) {
-  // Measured with 10 runs (docs/results.md has the 30-run table): V&ATT mounting ζ RMS at 90 s
-  // 0.29/0.39/0.20′, at 30 s 0.39/0.45/0.70′; the SIMU attitude 0.27/0.32/0.25′ at 90 s.
+  // The 30-run figures are in docs/results.md (V&ATT mounting ζ RMS at 90 s 0.31/0.41/0.30′, at
+  // 30 s 0.37/0.45/0.60′; the SIMU attitude 0.23/0.29/0.24′ at 90 s); these 10 runs are bounded
+  // with the margin of their larger sampling spread.
   const MonteCarloResult& r = default_10();
   const AxisStats z90 = stats_at(r, 1, Quantity::kZeta, index_at(r, 90.0));
   const AxisStats z30 = stats_at(r, 1, Quantity::kZeta, index_at(r, 30.0));
@@ -186,7 +187,7 @@ TEST(MonteCarlo, WithFlexureFiguresReachedAndSigmaConsistent) {
 TEST(MonteCarlo, AccuracyTargetMetByTheWingModelWithFiveHertzVelocityMatching) {
   // The accuracy condition (examples/scenarios/accuracy_target.yaml), 30 runs, V&ATT with
   // both flexures as states (30 states) and velocity matching at 5 Hz (docs/results.md).
-  // Measured: ζ RMS 0.27/0.24/0.38′ at 30 s and 0.17/0.20/0.19′ at 90 s; σ 0.24/0.26/0.42′ and
+  // Measured: ζ RMS 0.28/0.24/0.39′ at 30 s and 0.18/0.19/0.19′ at 90 s; σ 0.25/0.26/0.42′ and
   // 0.19/0.24/0.20′. The target is ≤ 0.5′ and ≤ 0.3′; the bounds below are the measured
   // figures with a margin, and RMS/σ stays below 1.3 (the RMS of 30 runs has a ±13 % 1σ spread).
   MonteCarloConfig c;
