@@ -20,6 +20,8 @@ PKGS=(
   cyclonedds-dev cyclonedds-tools
   # process helpers used by tests
   procps iproute2 time
+  # DDS-Security: the PKI (scripts/security-init.sh) and the start-up checks of the files
+  openssl libssl-dev
 )
 
 missing=()
