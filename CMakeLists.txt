@@ -34,6 +34,7 @@ if(TADDS_WITH_DDS)
   find_package(fastcdr REQUIRED)
   find_package(fastrtps REQUIRED)
   find_package(tinyxml2 REQUIRED)
+  find_package(OpenSSL REQUIRED)  # DDS-Security files are checked before Fast DDS loads them
   include(TaddsIdl)
 endif()
 
@@ -64,6 +65,7 @@ endif()
 set(TADDS_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/tadds)
 install(DIRECTORY include/tadds DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY qos/ DESTINATION ${TADDS_INSTALL_QOS_DIR} FILES_MATCHING PATTERN "*.xml")
+install(PROGRAMS scripts/security-init.sh DESTINATION ${CMAKE_INSTALL_DATADIR}/tadds/scripts)
 install(DIRECTORY idl/ DESTINATION ${CMAKE_INSTALL_DATADIR}/tadds/idl FILES_MATCHING PATTERN "*.idl")
 install(EXPORT taddsTargets NAMESPACE tadds:: DESTINATION ${TADDS_CMAKE_DIR})
 configure_package_config_file(cmake/taddsConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/taddsConfig.cmake

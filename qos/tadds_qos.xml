@@ -81,6 +81,68 @@
       </rtps>
     </participant>
 
+    <!-- =============================== secure participants (DDS-Security) ========================= -->
+    <!-- The builtin plugins of DDS-Security (authentication PKI-DH, access control with signed
+         governance and permissions, AES-GCM-GMAC cryptography); see docs/security.md. The files
+         (CAs, identity certificate and key, governance, permissions) are not named here: they come
+         from `- -security DIR - -identity NAME` (the layout of scripts/security-init.sh), which
+         adds them as properties; a copy of these profiles may name them itself instead (then
+         without - -security). What is protected how is the governance document's choice. -->
+    <!-- Loopback only (tests, CI, the demo): UDPv4 on 127.0.0.1 plus SHM, secured. -->
+    <participant profile_name="tadds.participant.secure">
+      <rtps>
+        <name>tadds</name>
+        <userTransports>
+          <transport_id>tadds.transport.shm</transport_id>
+          <transport_id>tadds.transport.udp_loopback</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <propertiesPolicy>
+          <properties>
+            <property><name>dds.sec.auth.plugin</name><value>builtin.PKI-DH</value></property>
+            <property><name>dds.sec.access.plugin</name><value>builtin.Access-Permissions</value></property>
+            <property><name>dds.sec.crypto.plugin</name><value>builtin.AES-GCM-GMAC</value></property>
+          </properties>
+        </propertiesPolicy>
+      </rtps>
+    </participant>
+
+    <!-- Loopback UDPv4 only, secured (no SHM: every packet can be captured on lo). -->
+    <participant profile_name="tadds.participant.secure_udp">
+      <rtps>
+        <name>tadds</name>
+        <userTransports>
+          <transport_id>tadds.transport.udp_loopback</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <propertiesPolicy>
+          <properties>
+            <property><name>dds.sec.auth.plugin</name><value>builtin.PKI-DH</value></property>
+            <property><name>dds.sec.access.plugin</name><value>builtin.Access-Permissions</value></property>
+            <property><name>dds.sec.crypto.plugin</name><value>builtin.AES-GCM-GMAC</value></property>
+          </properties>
+        </propertiesPolicy>
+      </rtps>
+    </participant>
+
+    <!-- UDPv4 only, every interface, secured (multi-host labs: one certificate per host). -->
+    <participant profile_name="tadds.participant.secure_lab">
+      <rtps>
+        <name>tadds</name>
+        <userTransports>
+          <transport_id>tadds.transport.udp</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <propertiesPolicy>
+          <properties>
+            <property><name>dds.sec.auth.plugin</name><value>builtin.PKI-DH</value></property>
+            <property><name>dds.sec.access.plugin</name><value>builtin.Access-Permissions</value></property>
+            <property><name>dds.sec.crypto.plugin</name><value>builtin.AES-GCM-GMAC</value></property>
+          </properties>
+        </propertiesPolicy>
+      </rtps>
+    </participant>
+
     <!-- ================================= IMU stream (ImuSample) ================================ -->
 
     <!-- The default IMU stream (dds::ProfileNames): best effort, keep last, no QoS deadline.
@@ -307,6 +369,66 @@
           <transport_id>tadds.transport.udp</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <!-- The cost of DDS-Security (docs/performance.md): three copies of the secure loopback-UDP
+         participant whose names select, in the governance of `scripts/security-init.sh - -latency`,
+         what protects their topics (topic names carry the participant profile): secure_auth =
+         authentication and access control only, secure_sign = + signed submessages (GMAC),
+         secure_encrypt = + encrypted data (AES-GCM), as the tadds topics are. Compare them with
+         the transport `udp` (tadds.participant.loopback_udp) of the same run. -->
+    <!-- Secure loopback UDPv4, protection level "auth" (the governance decides it by this name). -->
+    <participant profile_name="tadds.latency.participant.secure_auth">
+      <rtps>
+        <name>tadds</name>
+        <userTransports>
+          <transport_id>tadds.transport.udp_loopback</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <propertiesPolicy>
+          <properties>
+            <property><name>dds.sec.auth.plugin</name><value>builtin.PKI-DH</value></property>
+            <property><name>dds.sec.access.plugin</name><value>builtin.Access-Permissions</value></property>
+            <property><name>dds.sec.crypto.plugin</name><value>builtin.AES-GCM-GMAC</value></property>
+          </properties>
+        </propertiesPolicy>
+      </rtps>
+    </participant>
+
+    <!-- Secure loopback UDPv4, protection level "sign" (the governance decides it by this name). -->
+    <participant profile_name="tadds.latency.participant.secure_sign">
+      <rtps>
+        <name>tadds</name>
+        <userTransports>
+          <transport_id>tadds.transport.udp_loopback</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <propertiesPolicy>
+          <properties>
+            <property><name>dds.sec.auth.plugin</name><value>builtin.PKI-DH</value></property>
+            <property><name>dds.sec.access.plugin</name><value>builtin.Access-Permissions</value></property>
+            <property><name>dds.sec.crypto.plugin</name><value>builtin.AES-GCM-GMAC</value></property>
+          </properties>
+        </propertiesPolicy>
+      </rtps>
+    </participant>
+
+    <!-- Secure loopback UDPv4, protection level "encrypt" (the governance decides it by this name). -->
+    <participant profile_name="tadds.latency.participant.secure_encrypt">
+      <rtps>
+        <name>tadds</name>
+        <userTransports>
+          <transport_id>tadds.transport.udp_loopback</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <propertiesPolicy>
+          <properties>
+            <property><name>dds.sec.auth.plugin</name><value>builtin.PKI-DH</value></property>
+            <property><name>dds.sec.access.plugin</name><value>builtin.Access-Permissions</value></property>
+            <property><name>dds.sec.crypto.plugin</name><value>builtin.AES-GCM-GMAC</value></property>
+          </properties>
+        </propertiesPolicy>
       </rtps>
     </participant>
 

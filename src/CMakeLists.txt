@@ -38,7 +38,7 @@ if(TADDS_WITH_DDS)
   add_library(tadds::dds ALIAS tadds_dds)
   set_target_properties(tadds_dds PROPERTIES EXPORT_NAME dds)
   target_link_libraries(tadds_dds PUBLIC tadds_core tadds_msgs fastrtps fastcdr
-                                  PRIVATE fmt::fmt tinyxml2::tinyxml2
+                                  PRIVATE fmt::fmt tinyxml2::tinyxml2 OpenSSL::Crypto
                                   PUBLIC nlohmann_json::nlohmann_json $<BUILD_INTERFACE:tadds_warnings>)
   target_compile_definitions(tadds_dds PRIVATE
     TADDS_SOURCE_QOS_FILE="${TADDS_SOURCE_QOS_DIR}/tadds_qos.xml"

@@ -1,5 +1,7 @@
 target_sources(tadds_dds PRIVATE
   qos.cpp
+  security.cpp
+  security_monitor.cpp
   participant.cpp
   convert.cpp
   format.cpp

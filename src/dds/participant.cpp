@@ -5,6 +5,7 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <thread>
 
+#include "security_monitor.hpp"
 #include "tadds/core/error.hpp"
 
 namespace tadds::dds {
@@ -32,16 +33,31 @@ const char* to_string(EndpointEvent::Kind kind) {
   return "?";
 }
 
-Participant::Participant(QosProfiles profiles, const std::string& profile, int domain_id)
+Participant::Participant(QosProfiles profiles, const std::string& profile, int domain_id,
+                         SecurityEventCallback on_security, std::chrono::milliseconds auth_timeout)
     : profiles_(std::move(profiles)), owned_(true) {
   if (domain_id < 0 || domain_id > 232)
     throw Error(fmt::format("domain id {} out of range 0..232 (RTPS port mapping)", domain_id));
   const fdds::DomainParticipantQos qos = profiles_.participant_qos(profile);
-  participant_ =
-      fdds::DomainParticipantFactory::get_instance()->create_participant(static_cast<fdds::DomainId_t>(domain_id), qos);
-  if (participant_ == nullptr)
+  if (security_enabled(qos)) {
+    security_files_ = check_security_files(qos, profile);  // throws naming the file and the reason
+    monitor_ = std::make_unique<detail::SecurityMonitor>(std::move(on_security), auth_timeout);
+  }
+  // The discovery and authentication callbacks of the monitor come whatever the mask; no other
+  // status goes to it (every endpoint has its own listener).
+  participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(
+      static_cast<fdds::DomainId_t>(domain_id), qos, monitor_.get(),
+      monitor_ ? fdds::StatusMask::none() : fdds::StatusMask::all());
+  if (participant_ == nullptr) {
+    if (monitor_)
+      throw Error(fmt::format(
+          "{}: cannot create a secure participant on domain {} with profile '{}' (identity {}, files checked: "
+          "Fast DDS's log above says what it refused)",
+          profiles_.path(), domain_id, profile, security_files_.subject));
     throw Error(fmt::format("{}: cannot create a participant on domain {} with profile '{}'", profiles_.path(),
                             domain_id, profile));
+  }
+  if (monitor_) monitor_->set_local(participant_->guid().guidPrefix);
   try {
     create_pub_sub();
   } catch (...) {
@@ -77,6 +93,7 @@ void Participant::teardown() noexcept {
   if (owned_) {
     participant_->delete_contained_entities();
     fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    monitor_.reset();  // its participant (which called it) is gone
   } else {
     // Only what we created: the application's own entities on its participant stay.
     if (publisher_ != nullptr) {
@@ -99,6 +116,26 @@ int Participant::domain_id() const {
   return static_cast<int>(participant_->get_domain_id());
 }
 
+std::optional<std::string> Participant::remote_subject(const fdds::InstanceHandle_t& remote_endpoint) const {
+  if (!monitor_) return std::nullopt;
+  eprosima::fastrtps::rtps::GUID_t guid;
+  eprosima::fastrtps::rtps::iHandle2GUID(guid, remote_endpoint);
+  return monitor_->authenticated_subject(guid.guidPrefix);
+}
+
+SecurityCounters Participant::security_counters() const {
+  return monitor_ ? monitor_->counters() : SecurityCounters{};
+}
+
+namespace {
+std::string permission_hint(const SecurityFilesInfo& f, bool publish, const std::string& topic) {
+  const auto& topics = publish ? f.publish : f.subscribe;
+  return fmt::format("; or the permissions of identity {} ({}) do not allow {} '{}': they allow {}", f.subject,
+                     f.permissions, publish ? "publishing" : "subscribing to", topic,
+                     topics.empty() ? std::string("none") : fmt::format("{}", fmt::join(topics, ", ")));
+}
+}  // namespace
+
 fdds::Topic* Participant::topic_impl(const std::string& name, fdds::TypeSupport type) {
   std::lock_guard<std::mutex> lock(mutex_);
   const std::string type_name = type.get_type_name();
@@ -113,7 +150,12 @@ fdds::Topic* Participant::topic_impl(const std::string& name, fdds::TypeSupport 
     return dynamic_cast<fdds::Topic*>(desc);
   }
   auto* topic = participant_->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
-  if (topic == nullptr) throw Error(fmt::format("topic '{}': cannot create (type {})", name, type_name));
+  if (topic == nullptr)
+    throw Error(fmt::format("topic '{}': cannot create (type {}){}", name, type_name,
+                            monitor_ ? fmt::format("; with DDS-Security: the governance has no rule for this topic, "
+                                                   "or the permissions of {} ({}) do not name it",
+                                                   security_files_.subject, security_files_.permissions)
+                                     : std::string()));
   own_topics_.push_back(topic);
   return topic;
 }
@@ -126,8 +168,10 @@ fdds::DataWriter* Participant::create_writer(fdds::Topic* topic, const std::stri
     throw Error(fmt::format("{}: Fast DDS has no data_writer profile '{}' loaded", profiles_.path(), profile));
   auto* w = publisher_->create_datawriter(topic, qos, listener, fdds::StatusMask::all());
   if (w == nullptr)
-    throw Error(fmt::format("topic '{}': cannot create a writer with profile '{}' of {} (inconsistent QoS?)",
-                            topic->get_name(), profile, profiles_.path()));
+    throw Error(fmt::format("topic '{}': cannot create a writer with profile '{}' of {} (inconsistent QoS?{})",
+                            topic->get_name(), profile, profiles_.path(),
+                            monitor_ ? permission_hint(security_files_, true, topic->get_name()) : std::string()));
+  if (monitor_) monitor_->add_local_endpoint(w->guid(), topic->get_name());
   return w;
 }
 
@@ -139,8 +183,10 @@ fdds::DataReader* Participant::create_reader(fdds::Topic* topic, const std::stri
     throw Error(fmt::format("{}: Fast DDS has no data_reader profile '{}' loaded", profiles_.path(), profile));
   auto* r = subscriber_->create_datareader(topic, qos, listener, fdds::StatusMask::all());
   if (r == nullptr)
-    throw Error(fmt::format("topic '{}': cannot create a reader with profile '{}' of {} (inconsistent QoS?)",
-                            topic->get_name(), profile, profiles_.path()));
+    throw Error(fmt::format("topic '{}': cannot create a reader with profile '{}' of {} (inconsistent QoS?{})",
+                            topic->get_name(), profile, profiles_.path(),
+                            monitor_ ? permission_hint(security_files_, false, topic->get_name()) : std::string()));
+  if (monitor_) monitor_->add_local_endpoint(r->guid(), topic->get_name());
   return r;
 }
 

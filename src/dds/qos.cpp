@@ -142,6 +142,7 @@ fdds::DomainParticipantQos QosProfiles::participant_qos(const std::string& name)
   if (fdds::DomainParticipantFactory::get_instance()->get_participant_qos_from_profile(name, qos) !=
       ReturnCode_t::RETCODE_OK)
     throw Error(fmt::format("{}: Fast DDS has no participant profile '{}' loaded", path_, name));
+  if (security_ && security_enabled(qos)) add_security_files(qos, *security_, name);
   return qos;
 }
 

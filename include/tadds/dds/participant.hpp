@@ -10,6 +10,12 @@
 // the same process (that can deadlock in Fast DDS 2.9).
 //
 // Destroy Writers and Readers before their Participant.
+//
+// DDS-Security: a participant profile that names the security plugins (tadds.participant.secure*)
+// gets its files from the profile or from QosProfiles::set_security (--security DIR --identity
+// NAME). Every file is checked before Fast DDS sees it (security.hpp: a bad file fails here with
+// its name and the reason), and the participant watches its remote peers' authentication
+// (remote_subject, security_counters, the SecurityEventCallback).
 
 #include <atomic>
 #include <chrono>
@@ -27,10 +33,12 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "tadds/dds/qos.hpp"
+#include "tadds/dds/security.hpp"
 #include "tadds/dds/types.hpp"
 
 namespace tadds::dds {
@@ -60,10 +68,17 @@ struct EndpointEvent {
 const char* to_string(EndpointEvent::Kind kind);
 using EventCallback = std::function<void(const EndpointEvent&)>;
 
+namespace detail {
+class SecurityMonitor;
+}
+
 class Participant {
  public:
-  /// Creates a participant on `domain_id` from participant profile `profile`.
-  Participant(QosProfiles profiles, const std::string& profile, int domain_id);
+  /// Creates a participant on `domain_id` from participant profile `profile`. With a secure
+  /// profile, `on_security` receives the SecurityEvents (on Fast DDS or monitor threads) and a
+  /// remote participant not authenticated within `auth_timeout` of its discovery is reported.
+  Participant(QosProfiles profiles, const std::string& profile, int domain_id, SecurityEventCallback on_security = {},
+              std::chrono::milliseconds auth_timeout = std::chrono::seconds(10));
   /// Uses a participant the application owns (it stays the application's); only the entities
   /// created here are deleted on destruction.
   Participant(fdds::DomainParticipant* application_participant, QosProfiles profiles);
@@ -76,6 +91,16 @@ class Participant {
   fdds::Subscriber* subscriber() const { return subscriber_; }
   const QosProfiles& profiles() const { return profiles_; }
   int domain_id() const;
+
+  /// True if this participant was created with DDS-Security (a secure profile).
+  bool secure() const { return monitor_ != nullptr; }
+  /// The checked security files (secure participants only).
+  const SecurityFilesInfo& security_files() const { return security_files_; }
+  /// The authenticated certificate subject of the participant of a remote endpoint (e.g. a
+  /// SampleInfo::publication_handle), as that participant announced it and the handshake checked
+  /// it; nullopt if not authenticated (yet), unsecured, or this participant is not secure.
+  std::optional<std::string> remote_subject(const fdds::InstanceHandle_t& remote_endpoint) const;
+  SecurityCounters security_counters() const;
 
   /// The topic `name` of type T, created on first use (type registered once).
   template <class T>
@@ -94,6 +119,8 @@ class Participant {
   void teardown() noexcept;
 
   QosProfiles profiles_;
+  std::unique_ptr<detail::SecurityMonitor> monitor_;  // outlives participant_ (its listener)
+  SecurityFilesInfo security_files_;
   fdds::DomainParticipant* participant_ = nullptr;
   bool owned_ = false;
   fdds::Publisher* publisher_ = nullptr;

@@ -10,10 +10,12 @@
 #include <fastdds/dds/core/policy/QosPolicies.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "tadds/core/error.hpp"
+#include "tadds/dds/security.hpp"
 
 namespace tadds::dds {
 
@@ -36,11 +38,19 @@ class QosProfiles {
   void require(ProfileKind kind, const std::string& name) const;
   std::vector<std::string> names(ProfileKind kind) const;
 
-  /// Participant QoS of profile `name` (Fast DDS fills it; never modified here).
+  /// Participant QoS of profile `name` as Fast DDS fills it. The one addition: a profile that
+  /// enables DDS-Security gets the files of the identity set with set_security (when one is set),
+  /// which is the user's explicit choice (--security DIR --identity NAME); a profile that already
+  /// names such a file is an error then, and profiles without security stay as they are.
   eprosima::fastdds::dds::DomainParticipantQos participant_qos(const std::string& name) const;
+
+  /// The DDS-Security identity whose files the secure participant profiles get.
+  void set_security(SecurityIdentity id) { security_ = std::move(id); }
+  const std::optional<SecurityIdentity>& security() const { return security_; }
 
  private:
   std::string path_;
+  std::optional<SecurityIdentity> security_;
   std::map<ProfileKind, std::vector<std::string>> names_;
 };
 
