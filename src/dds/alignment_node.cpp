@@ -1,6 +1,7 @@
 #include "tadds/dds/alignment_node.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ostream.h>
 
 #include <atomic>
 #include <chrono>
@@ -68,6 +69,7 @@ struct AlignmentNode::Impl {
   void handle(const DeadlineItem& d);
   void handle(const FinishItem&);
   void check_node_deadlines(std::int64_t now_ns);
+  bool writer_allowed(const ImuItem& m);
   Sensor* sensor(std::uint32_t id, bool create);
   void new_aligner(std::uint32_t id, Sensor& s);
   void publish(std::uint32_t id, const pipeline::AlignmentEstimate& e);
@@ -97,6 +99,9 @@ struct AlignmentNode::Impl {
   std::optional<std::uint32_t> mins_source_;
   bool other_source_logged_ = false;
   std::int64_t next_deadline_check_ns_ = INT64_MAX;  ///< no later than the earliest node deadline
+  /// sensor_identity: verdict per (writer, sensor) once its participant is authenticated; refusals logged once.
+  std::map<std::pair<fdds::InstanceHandle_t, std::uint32_t>, bool> writer_verdict_;
+  std::set<std::pair<fdds::InstanceHandle_t, std::uint32_t>> unverified_logged_;
 
   std::unique_ptr<Writer<tadds::AlignmentState>> state_writer_;
   std::unique_ptr<Reader<tadds::NavSolution>> nav_reader_;
@@ -131,6 +136,10 @@ AlignmentNode::~AlignmentNode() = default;
 void AlignmentNode::Impl::start() {
   if (!cfg_.config_for) throw Error("AlignmentNode: config_for is not set (the Aligner configuration per sensor_id)");
   if (!(cfg_.nav_history_s >= 0.0)) throw Error("AlignmentNode: nav_history_s must be >= 0");
+  if (cfg_.sensor_identity && !participant_->secure())
+    throw Error(
+        "AlignmentNode: sensor_identity needs a secure participant created by tadds (a DDS-Security profile): it "
+        "records which remote participant is authenticated as whom");
   if (!(cfg_.imu_deadline_periods >= 0.0) || !std::isfinite(cfg_.imu_deadline_periods))
     throw Error("AlignmentNode: imu_deadline_periods must be finite and >= 0 (0: off)");
   // Fixed order: the worker first (readers may deliver at once), then writer, readers.
@@ -354,7 +363,45 @@ void AlignmentNode::Impl::handle(const NavItem& n) {
   for (auto& [id, s] : sensors_) aligner_counters_[id] = s.aligner->counters();
 }
 
+bool AlignmentNode::Impl::writer_allowed(const ImuItem& m) {
+  const auto key = std::make_pair(m.publication, m.sensor_id);
+  auto it = writer_verdict_.find(key);
+  if (it == writer_verdict_.end()) {
+    const std::string want = cfg_.sensor_identity(m.sensor_id);
+    const auto subject = participant_->remote_subject(m.publication);
+    eprosima::fastrtps::rtps::GUID_t writer;
+    eprosima::fastrtps::rtps::iHandle2GUID(writer, m.publication);
+    if (!subject) {
+      // Not authenticated (yet): refused, asked again with the next sample.
+      {
+        std::lock_guard<std::mutex> lk(mutex_);
+        ++counters_.foreign_writer;
+      }
+      if (unverified_logged_.insert(key).second)
+        log(pipeline::LogLevel::kWarn,
+            fmt::format("alignment node: topic '{}': sensor {}: samples of writer {} refused: its participant is not "
+                        "authenticated (only '{}' may publish this sensor)",
+                        cfg_.topics.imu, m.sensor_id, fmt::streamed(writer), want));
+      return false;
+    }
+    const bool ok = subject_common_name(*subject) == want;
+    it = writer_verdict_.emplace(key, ok).first;
+    if (!ok)
+      log(pipeline::LogLevel::kWarn,
+          fmt::format("alignment node: topic '{}': sensor {}: samples of writer {} ({}) refused: only the writer "
+                      "authenticated as '{}' may publish this sensor",
+                      cfg_.topics.imu, m.sensor_id, fmt::streamed(writer), *subject, want));
+  }
+  if (!it->second) {
+    std::lock_guard<std::mutex> lk(mutex_);
+    ++counters_.foreign_writer;
+  }
+  return it->second;
+}
+
 void AlignmentNode::Impl::handle(const ImuItem& m) {
+  // DDS-Security: only the writer authenticated as this sensor's identity reaches its alignment.
+  if (cfg_.sensor_identity && !writer_allowed(m)) return;
   // A sensor found unknown once stays unknown: config_for is not asked again for every sample.
   Sensor* s = unknown_logged_.count(m.sensor_id) ? nullptr : sensor(m.sensor_id, true);
   if (s == nullptr) {

@@ -35,6 +35,9 @@
 //     the policy named.
 // MINS: the node follows one NavSolution source_id (cfg.mins_source_id, or the first one seen);
 // other sources are counted and ignored.
+// DDS-Security (cfg.sensor_identity): DDS permissions grant a topic, not a key, so any SIMU
+// identity may publish any sensor_id; the node accepts a sensor's samples only from a writer whose
+// participant is authenticated as that sensor's identity, and counts and reports the others.
 
 #include <chrono>
 #include <cstdint>
@@ -79,6 +82,13 @@ struct AlignmentNodeConfig {
   std::function<void(const pipeline::AlignmentEstimate&)> on_state;
   /// Log lines of the node and of its Aligners (worker or Fast DDS thread; must be thread-safe).
   std::function<void(pipeline::LogLevel, const std::string&)> on_log;
+  /// DDS-Security: the identity a sensor's writer must be authenticated as, i.e. the common name
+  /// of its certificate ("simu-<id>" as scripts/security-init.sh names them). A sample of that
+  /// sensor from any other writer (another identity, or one not authenticated) is counted
+  /// (foreign_writer), reported once per writer and sensor, and skipped: it never reaches, nor
+  /// restarts, the sensor's alignment. Unset: no check. Needs a secure tadds Participant (it
+  /// records which remote participant is authenticated as whom): the node throws otherwise.
+  std::function<std::string(std::uint32_t sensor_id)> sensor_identity;
 };
 
 /// Node-level counters (per-sensor counters are in the estimates and aligner_counters()).
@@ -88,6 +98,7 @@ struct AlignmentNodeCounters {
   std::uint64_t nav_other_source = 0;    ///< NavSolution samples of a source not followed
   std::uint64_t unknown_sensor = 0;      ///< ImuSample samples of sensors not aligned here
   std::uint64_t publisher_restarts = 0;  ///< sensors whose publisher changed (alignment restarted)
+  std::uint64_t foreign_writer = 0;      ///< ImuSample samples refused: writer not authenticated as the sensor
   std::uint64_t deadline_missed = 0;     ///< deadline-missed events (IMU and MINS readers)
   std::uint64_t incompatible_qos = 0;    ///< incompatible-QoS events (any endpoint)
   std::uint64_t samples_lost = 0;        ///< samples reported lost by the readers
