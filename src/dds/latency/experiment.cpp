@@ -25,12 +25,15 @@ TransportSpec parse_transport_spec(const std::string& text) {
   if (text == "loopback") return {"loopback", false, "tadds.participant.loopback"};
   if (text == "intraprocess") return {"intraprocess", true, "tadds.participant.loopback"};
   if (text == "lab") return {"lab", false, "tadds.latency.participant.lab"};
+  for (const char* level : {"auth", "sign", "encrypt"})
+    if (text == std::string("secure-") + level)
+      return {text, false, std::string("tadds.latency.participant.secure_") + level};
   for (const auto& [prefix, inproc] : {std::pair<std::string, bool>{"ipc:", false}, {"inproc:", true}}) {
     if (text.rfind(prefix, 0) == 0 && text.size() > prefix.size()) return {text, inproc, text.substr(prefix.size())};
   }
   throw Error(
-      fmt::format("unknown transport '{}': use udp, shm, loopback, intraprocess, lab, ipc:PROFILE or "
-                  "inproc:PROFILE",
+      fmt::format("unknown transport '{}': use udp, shm, loopback, intraprocess, lab, secure-auth, secure-sign, "
+                  "secure-encrypt, ipc:PROFILE or inproc:PROFILE",
                   text));
 }
 
@@ -259,10 +262,12 @@ PingRun run_ping(const Matrix& m, const PingSettings& s, const std::atomic<bool>
   run.environment.update(middleware_environment());
   run.environment["qos_file"] = m.qos_file;
   run.environment["domain"] = m.domain;
+  if (m.security) run.environment["security"] = {{"dir", m.security->dir}, {"identity", m.security->name}};
   run.settings = plan_json(s);
   run.settings["topic_prefix"] = m.topic_prefix;
 
-  const auto qos = QosProfiles::load(m.qos_file);
+  auto qos = QosProfiles::load(m.qos_file);
+  if (m.security) qos.set_security(*m.security);
   // Participants: one per transport for the ping side, one more for in-process echoes.
   std::map<std::string, std::unique_ptr<Participant>> ping_p, echo_p;
   for (const auto& t : m.transports) {
@@ -392,7 +397,8 @@ PingRun run_ping(const Matrix& m, const PingSettings& s, const std::atomic<bool>
 
 void serve_pong(const Matrix& m, const PongSettings& s, const std::atomic<bool>& stop, std::ostream& log) {
   m.validate();
-  const auto qos = QosProfiles::load(m.qos_file);
+  auto qos = QosProfiles::load(m.qos_file);
+  if (m.security) qos.set_security(*m.security);
   std::map<std::string, std::unique_ptr<Participant>> parts;
   for (const auto& t : m.transports)
     if (!t.in_process) parts[participant_key(t)] = std::make_unique<Participant>(qos, t.participant_profile, m.domain);

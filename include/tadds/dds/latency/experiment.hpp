@@ -27,6 +27,7 @@
 #include <iosfwd>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,7 +46,10 @@ struct TransportSpec {
 
 /// "udp" (= ipc:tadds.participant.loopback_udp), "shm" (= ipc:tadds.participant.shm),
 /// "loopback" (= ipc:tadds.participant.loopback), "intraprocess" (= inproc:tadds.participant.loopback),
-/// "lab" (= ipc:tadds.latency.participant.lab), or "ipc:PROFILE" / "inproc:PROFILE".
+/// "lab" (= ipc:tadds.latency.participant.lab), "secure-auth" / "secure-sign" / "secure-encrypt"
+/// (= ipc:tadds.latency.participant.secure_auth|sign|encrypt: DDS-Security over loopback UDPv4 with
+/// the protection the governance of `security-init.sh --latency` gives them; they need
+/// Matrix::security), or "ipc:PROFILE" / "inproc:PROFILE".
 TransportSpec parse_transport_spec(const std::string& text);
 
 /// Profile sets of the plain DDS baselines.
@@ -63,6 +67,9 @@ struct Matrix {
   bool baseline_udp = true;
   bool baseline_dds = true;
   std::string topic_prefix = "tadds/latency";
+  /// DDS-Security identity of the secure participant profiles (both sides: `latency` of
+  /// scripts/security-init.sh --latency); the plain profiles stay plain.
+  std::optional<SecurityIdentity> security;
 
   /// Throws tadds::Error for an empty list, a duplicate transport or a bad prefix.
   void validate() const;
