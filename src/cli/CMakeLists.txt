@@ -14,9 +14,11 @@ add_executable(tadds
 target_link_libraries(tadds PRIVATE tadds_core tadds_latency CLI11::CLI11 fmt::fmt spdlog::spdlog tadds_warnings)
 if(TADDS_WITH_DDS)
   target_sources(tadds PRIVATE cmd_selftest.cpp cmd_echo.cpp cmd_mins.cpp cmd_simu.cpp pacer.cpp
-    cmd_align_live.cpp cmd_run.cpp cmd_latency_pipeline.cpp)
+    cmd_align_live.cpp cmd_run.cpp cmd_latency_pipeline.cpp dds_security.cpp cmd_security.cpp)
   target_link_libraries(tadds PRIVATE tadds_dds tadds_dds_latency)
-  target_compile_definitions(tadds PRIVATE TADDS_WITH_DDS=1)
+  target_compile_definitions(tadds PRIVATE TADDS_WITH_DDS=1
+    TADDS_SECURITY_INIT_SOURCE="${PROJECT_SOURCE_DIR}/scripts/security-init.sh"
+    TADDS_SECURITY_INIT_INSTALL="${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/tadds/scripts/security-init.sh")
 else()
   target_sources(tadds PRIVATE cmd_nodds.cpp)
 endif()

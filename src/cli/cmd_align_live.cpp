@@ -16,10 +16,12 @@
 #include <thread>
 
 #include "align_common.hpp"
+#include "dds_security.hpp"
 #include "scenario_source.hpp"
 #include "signals.hpp"
 #include "tadds/core/units.hpp"
 #include "tadds/dds/alignment_node.hpp"
+#include "tadds/dds/participant.hpp"
 
 namespace tadds::cli {
 
@@ -65,8 +67,16 @@ int run_align_live(const AlignOptions& o) {
   cfg.on_log = log_to_spdlog;
 
   ScopedStopSignals signals;
-  const auto qos = dds::QosProfiles::load(o.dds.qos_file);
-  dds::AlignmentNode node(qos, o.dds.domain, cfg);
+  DdsOptions dopt = o.dds;
+  const auto qos = load_role_profiles(dopt, "align");
+  cfg.profiles.participant = dopt.profiles.participant;
+  dds::Participant part(qos, dopt.profiles.participant, dopt.domain, log_security_events("align"));
+  if (part.secure()) {
+    // Permissions grant the IMU topic, not a sensor_id: sensor N only from the writer of simu-N.
+    cfg.sensor_identity = [](std::uint32_t id) { return fmt::format("simu-{}", id); };
+    spdlog::info("align: sensor N is accepted only from a writer authenticated as simu-N (DDS-Security)");
+  }
+  dds::AlignmentNode node(part, cfg);
   spdlog::info("align: domain {}, '{}' + '{}' -> '{}' (profiles {}, {}, {}), variant {}, sensors {}", o.dds.domain,
                o.dds.topics.nav, o.dds.topics.imu, o.dds.topics.alignment, o.dds.profiles.nav_reader,
                o.dds.profiles.imu_reader, o.dds.profiles.alignment_writer, o.variant,
@@ -109,6 +119,13 @@ int run_align_live(const AlignOptions& o) {
       why, o.out_dir.empty() ? "no files" : "state files in " + o.out_dir, c.imu_received, c.nav_received,
       c.states_published, c.unknown_sensor, c.nav_other_source, c.publisher_restarts, c.deadline_missed,
       c.incompatible_qos, c.samples_lost);
+  if (part.secure()) {
+    const auto s = part.security_counters();
+    std::cout << fmt::format(
+        "tadds align: DDS-Security: {} participants authenticated, {} refused, {} endpoints denied by access "
+        "control, {} IMU samples from a writer not authenticated as their sensor refused\n",
+        s.authenticated, s.authentication_failures, s.access_denied, c.foreign_writer);
+  }
   bool any = false;
   for (std::uint32_t id : node.sensors()) {
     const auto e = node.latest(id);

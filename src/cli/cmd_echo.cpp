@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "dds_options.hpp"
+#include "dds_security.hpp"
 #include "signals.hpp"
 #include "tadds/dds/format.hpp"
 #include "tadds/dds/participant.hpp"
@@ -70,8 +71,9 @@ std::uint32_t key_of(const T& m) {
 
 template <class T>
 int echo(const EchoOptions& o, const std::string& default_profile) {
-  const auto qos = dds::QosProfiles::load(o.dds.qos_file);
-  dds::Participant p(qos, o.dds.profiles.participant, o.dds.domain);
+  DdsOptions dopt = o.dds;
+  const auto qos = load_role_profiles(dopt, "echo");
+  dds::Participant p(qos, dopt.profiles.participant, dopt.domain, log_security_events("echo"));
   LineQueue lines;
   const bool json = o.format == "json";
   dds::Reader<T> reader(

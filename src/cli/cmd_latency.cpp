@@ -76,8 +76,10 @@ struct PongOptions {
 
 void add_matrix_options(CLI::App& sub, MatrixOptions& o) {
   add_qos_file_and_domain(sub, o.dds);
-  sub.add_option("--transports", o.transports,
-                 "transports: udp, shm, loopback, intraprocess, lab, ipc:PROFILE, inproc:PROFILE (participant profile)")
+  sub.add_option(
+         "--transports", o.transports,
+         "transports: udp, shm, loopback, intraprocess, lab, secure-auth, secure-sign, secure-encrypt (need --security "
+         "DIR --identity latency), ipc:PROFILE, inproc:PROFILE (participant profile)")
       ->delimiter(',')
       ->capture_default_str();
   sub.add_option("--types", o.types, "types: imu, nav, alignment, ping:N (LatencyPing of N serialized bytes)")
@@ -153,6 +155,13 @@ ddl::Matrix make_matrix(const MatrixOptions& o, const std::string& default_prefi
   m.baseline_udp = has("udp");
   m.baseline_dds = has("dds");
   m.topic_prefix = o.topic_prefix.empty() ? default_prefix : o.topic_prefix;
+  if (!o.dds.security_dir.empty() || !o.dds.identity.empty()) {
+    if (o.dds.security_dir.empty() || o.dds.identity.empty())
+      throw Error(
+          "--security DIR and --identity NAME go together (the secure cases use identity 'latency' of "
+          "scripts/security-init.sh --latency)");
+    m.security = dds::SecurityIdentity{fs::absolute(o.dds.security_dir).lexically_normal().string(), o.dds.identity};
+  }
   m.validate();
   return m;
 }
@@ -187,10 +196,12 @@ ddl::PingSettings make_ping_settings(const PingOptions& o) {
 
 std::vector<std::string> matrix_args(const ddl::Matrix& m, const MatrixOptions& o) {
   auto join = [](const std::vector<std::string>& v) { return fmt::format("{}", fmt::join(v, ",")); };
-  return {"--qos-file",     m.qos_file,         "--domain",    std::to_string(m.domain),
-          "--transports",   join(o.transports), "--types",     join(o.types),
-          "--qos",          join(o.qos),        "--baselines", join(o.baselines),
-          "--topic-prefix", m.topic_prefix};
+  std::vector<std::string> a = {"--qos-file",     m.qos_file,         "--domain",    std::to_string(m.domain),
+                                "--transports",   join(o.transports), "--types",     join(o.types),
+                                "--qos",          join(o.qos),        "--baselines", join(o.baselines),
+                                "--topic-prefix", m.topic_prefix};
+  if (m.security) a.insert(a.end(), {"--security", m.security->dir, "--identity", m.security->name});
+  return a;
 }
 
 int report(ddl::PingRun& run, const PingOptions& o) {

@@ -53,6 +53,10 @@ int run_pipeline(PipelineOptions o) {
   if (o.dds.topics.nav == dds::kNavTopic) o.dds.topics.nav = "tadds/latency/pipeline/nav_" + tag;
   if (o.dds.topics.alignment == dds::kAlignmentTopic)
     o.dds.topics.alignment = "tadds/latency/pipeline/alignment_" + tag;
+  if (!o.dds.security_dir.empty() || !o.dds.identity.empty())
+    throw CLI::ValidationError("--security",
+                               "not supported by latency pipeline (its one participant publishes as MINS and SIMU "
+                               "and reads the states: no least-privilege identity does all three)");
   const sim::Scenario sc = sim::default_scenario();
   if (!(o.duration_s > o.warmup_s) || o.duration_s > 96.0)
     throw CLI::ValidationError("--duration", "must exceed --warmup and be at most the 96 s flight");

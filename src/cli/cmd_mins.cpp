@@ -5,6 +5,7 @@
 
 #include "commands.hpp"
 #include "dds_options.hpp"
+#include "dds_security.hpp"
 #include "publish_loop.hpp"
 #include "scenario_source.hpp"
 #include "tadds/dds/publishers.hpp"
@@ -30,8 +31,9 @@ int run_mins(const MinsOptions& o) {
   } else {
     sim = scenario_nav(o.scenario);
   }
-  const auto qos = dds::QosProfiles::load(o.dds.qos_file);
-  dds::Participant p(qos, o.dds.profiles.participant, o.dds.domain);
+  DdsOptions dopt = o.dds;
+  const auto qos = load_role_profiles(dopt, "mins");
+  dds::Participant p(qos, dopt.profiles.participant, dopt.domain, log_security_events("mins"));
   dds::MinsPublisher pub(p, o.dds.topics.nav, o.dds.profiles.nav_writer, o.source_id,
                          [](const dds::EndpointEvent& e) { spdlog::info("{}", e.message); });
   spdlog::info("mins: source {} -> '{}' from {} (profile {}, speed {})", o.source_id, o.dds.topics.nav,

@@ -29,6 +29,10 @@ void register_simu(CLI::App& app, Context& ctx) {
   register_without_dds(app, ctx, "simu", "Publish SIMU ImuSample");
 }
 
+void register_security(CLI::App& app, Context& ctx) {
+  register_without_dds(app, ctx, "security", "DDS-Security material (init, check)");
+}
+
 void register_run(CLI::App& app, Context& ctx) {
   register_without_dds(app, ctx, "run", "The all-in-one demo (MINS, SIMU and alignment as processes)");
 }

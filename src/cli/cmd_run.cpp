@@ -5,6 +5,11 @@
 // simulator's truth and its 1σ), stops every child cleanly on Ctrl-C or when one fails, and ends
 // with a summary table and the plots (run directory: logs, align_<id>.csv, truth_<id>.csv, PNGs).
 //
+// Secured (--secure or --security DIR): every process has its own identity (mins, simu-<id> with
+// one simu process per station, align, and monitor for this process's reader) on the secure
+// participant profile; --secure without --security makes the PKI in RUN_DIR/security first
+// (scripts/security-init.sh with the run's topics and stations). docs/security.md.
+//
 // Pacing: the MINS and SIMU publishers get one common start time (--start-at), so their streams
 // stay in step on the stamps' time base; the alignment waits up to --mins-wait of SIMU time for
 // MINS data (scaled with the speed by default, since wall-clock jitter scales with it).
@@ -24,6 +29,7 @@
 #include "align_common.hpp"
 #include "commands.hpp"
 #include "dds_options.hpp"
+#include "dds_security.hpp"
 #include "pacer.hpp"
 #include "scenario_source.hpp"
 #include "signals.hpp"
@@ -45,6 +51,7 @@ struct RunOptions {
   std::string out_dir = "tadds-run";
   double mins_wait_s = 0.0;  ///< 0: max(1 s, speed / 2 s)
   bool reliable = false;
+  bool secure = false;
   bool plots = true;
   std::string python = "/usr/bin/python3";
   double timeout_s = 600.0;
@@ -140,12 +147,34 @@ int run_run(const RunOptions& o) {
     }
   }
 
+  // DDS-Security: the PKI (made here unless --security names one) and this process's identity.
+  DdsOptions dopt = o.dds;
+  const bool secure = o.secure || !dopt.security_dir.empty();
+  if (!dopt.identity.empty())
+    throw CLI::ValidationError("--identity", "tadds run gives each of its processes its own identity");
+  if (secure && dopt.security_dir.empty()) {
+    dopt.security_dir = std::filesystem::absolute(dir / "security").string();
+    std::string stations;
+    for (const auto& [id, st] : station) stations += (stations.empty() ? "" : ",") + std::to_string(id);
+    const std::string log = (dir / "security-init.log").string();
+    const int rc =
+        run_security_init({dopt.security_dir, "--force", "--stations", stations, "--imu-topic", dopt.topics.imu,
+                           "--nav-topic", dopt.topics.nav, "--alignment-topic", dopt.topics.alignment},
+                          log);
+    if (rc != 0)
+      throw Error(fmt::format("tadds run: security-init.sh failed (exit {}); the end of {}:\n{}", rc, log,
+                              Supervisor::tail(log, 15)));
+    std::cout << fmt::format("tadds run: DDS-Security material for stations {} made in {}\n", stations,
+                             dopt.security_dir);
+  }
+  if (secure) dopt.identity = "monitor";
+
   // Our own reader of the alignment states (progress, summary).
-  const auto qos = dds::QosProfiles::load(o.dds.qos_file);
-  dds::Participant part(qos, o.dds.profiles.participant, o.dds.domain);
+  const auto qos = load_role_profiles(dopt, "run");
+  dds::Participant part(qos, dopt.profiles.participant, dopt.domain, log_security_events("run"));
   std::mutex mu;
   std::map<std::uint32_t, pipeline::AlignmentEstimate> latest;
-  dds::Reader<tadds::AlignmentState> states(part, o.dds.topics.alignment, o.dds.profiles.alignment_reader,
+  dds::Reader<tadds::AlignmentState> states(part, dopt.topics.alignment, dopt.profiles.alignment_reader,
                                             [&](const tadds::AlignmentState& m, const dds::fdds::SampleInfo&) {
                                               std::lock_guard<std::mutex> lk(mu);
                                               latest[m.sensor_id()] = dds::from_msg(m);
@@ -156,7 +185,11 @@ int run_run(const RunOptions& o) {
   const std::string imu_r = o.reliable ? "tadds.imu.reliable.reader" : o.dds.profiles.imu_reader;
   const std::string nav_w = o.reliable ? "tadds.nav.lossless.writer" : o.dds.profiles.nav_writer;
   const std::string nav_r = o.reliable ? "tadds.nav.lossless.reader" : o.dds.profiles.nav_reader;
-  const auto common = dds_args(o.dds);
+  dopt.participant_given = true;  // the children use the profile resolved here
+  const auto common = dds_args(dopt);
+  const auto identity = [&](const std::string& name) {
+    return secure ? std::vector<std::string>{"--identity", name} : std::vector<std::string>{};
+  };
   std::vector<std::string> align = {
       exe,       "align",       "--exit-when-done",           "--out-dir",        dir.string(), "--variant",
       o.variant, "--mins-wait", fmt::format("{}", mins_wait), "--qos-imu-reader", imu_r,        "--qos-nav-reader",
@@ -164,12 +197,19 @@ int run_run(const RunOptions& o) {
   const auto align_scenario = scenario_args(o, false);
   align.insert(align.end(), common.begin(), common.end());
   align.insert(align.end(), align_scenario.begin(), align_scenario.end());
+  const auto align_id = identity("align");
+  align.insert(align.end(), align_id.begin(), align_id.end());
+  // Secure participants authenticate first (a handshake per pair, ~1-3 s here): more lead time.
   const double start_at =
-      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count() + 3.0;
-  auto publisher = [&](const std::string& role, const std::string& writer_flag, const std::string& profile) {
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count() + (secure ? 8.0 : 3.0);
+  auto publisher = [&](const std::string& role, const std::string& writer_flag, const std::string& profile,
+                       const std::vector<std::string>& extra) {
     std::vector<std::string> a = {exe, role, "--speed", o.speed, "--wait-readers", "1", writer_flag, profile};
-    if (speed > 0.0) a.insert(a.end(), {"--start-at", fmt::format("{:.6f}", start_at)});
+    // Secured, flat out too: a SIMU authenticated a second after the MINS would otherwise start
+    // when the MINS is already far ahead (beyond the aligner's MINS history).
+    if (speed > 0.0 || secure) a.insert(a.end(), {"--start-at", fmt::format("{:.6f}", start_at)});
     a.insert(a.end(), common.begin(), common.end());
+    a.insert(a.end(), extra.begin(), extra.end());
     const auto sa = scenario_args(o, true);
     a.insert(a.end(), sa.begin(), sa.end());
     return a;
@@ -179,11 +219,29 @@ int run_run(const RunOptions& o) {
   Supervisor sup;
   const std::size_t i_align = sup.spawn("align", align, (dir / "align.log").string());
   const std::size_t i_mins =
-      sup.spawn("mins", publisher("mins", "--qos-nav-writer", nav_w), (dir / "mins.log").string());
-  const std::size_t i_simu =
-      sup.spawn("simu", publisher("simu", "--qos-imu-writer", imu_w), (dir / "simu.log").string());
-  std::cout << fmt::format("started align (pid {}), mins (pid {}), simu (pid {}); logs in {}\n", sup.child(i_align).pid,
-                           sup.child(i_mins).pid, sup.child(i_simu).pid, dir.string());
+      sup.spawn("mins", publisher("mins", "--qos-nav-writer", nav_w, identity("mins")), (dir / "mins.log").string());
+  // One simu process for every station; secured, one per station (each has its own identity).
+  std::vector<std::size_t> i_simu;
+  std::string simu_logs = "simu.log";
+  if (!secure) {
+    i_simu.push_back(sup.spawn("simu", publisher("simu", "--qos-imu-writer", imu_w, {}), (dir / "simu.log").string()));
+  } else {
+    simu_logs.clear();
+    for (const auto& [id, st] : station) {
+      const std::string name = fmt::format("simu-{}", id);
+      auto extra = identity(name);
+      extra.insert(extra.end(), {"--sensor-id", std::to_string(id)});
+      i_simu.push_back(
+          sup.spawn(name, publisher("simu", "--qos-imu-writer", imu_w, extra), (dir / (name + ".log")).string()));
+      simu_logs += (simu_logs.empty() ? "" : ", ") + name + ".log";
+    }
+  }
+  std::string started = fmt::format("started align (pid {}), mins (pid {}), simu (pid {})", sup.child(i_align).pid,
+                                    sup.child(i_mins).pid, sup.child(i_simu.front()).pid);
+  for (std::size_t k = 1; k < i_simu.size(); ++k)
+    started += fmt::format(", {} (pid {})", sup.child(i_simu[k]).name, sup.child(i_simu[k]).pid);
+  std::cout << fmt::format("{}; logs in {}{}\n", started, dir.string(),
+                           secure ? fmt::format(" (DDS-Security: identities of {})", dopt.security_dir) : "");
 
   const auto t0 = std::chrono::steady_clock::now();
   auto next = t0 + std::chrono::seconds(1);
@@ -254,8 +312,15 @@ int run_run(const RunOptions& o) {
                              arcmin3(e.zeta_sigma_rad, "{:6.2f}"), dg.x(), dg.y(), dg.z(), da.x(), da.y(), da.z(),
                              health_text(e.health));
   }
-  std::cout << fmt::format("States: {}/align_<id>.csv; truth: truth_<id>.csv; logs: align.log, mins.log, simu.log\n",
-                           dir.string());
+  std::cout << fmt::format("States: {}/align_<id>.csv; truth: truth_<id>.csv; logs: align.log, mins.log, {}\n",
+                           dir.string(), simu_logs);
+  if (secure) {
+    const auto s = part.security_counters();
+    std::cout << fmt::format(
+        "DDS-Security: this process authenticated {} participants, refused {}, denied {} endpoints (the align "
+        "log has the aligner's own counts)\n",
+        s.authenticated, s.authentication_failures, s.access_denied);
+  }
   if (o.plots && !ids.empty()) {
     const std::string script = (dir / "plot_run.py").string();
     std::ofstream(script) << kPlotScript;
@@ -294,6 +359,9 @@ void register_run(CLI::App& app, Context& ctx) {
   auto* reliable =
       sub->add_flag("--reliable", o->reliable,
                     "reliable IMU and lossless navigation profiles (nothing lost; the result equals --offline's)");
+  sub->add_flag("--secure", o->secure,
+                "DDS-Security: every process authenticated with its own identity, data encrypted; makes the PKI "
+                "in RUN_DIR/security unless --security DIR gives one (docs/security.md)");
   sub->add_flag("!--no-plots", o->plots, "do not draw the PNG plots");
   sub->add_option("--python", o->python, "Python 3 with matplotlib for the plots")->capture_default_str();
   sub->add_option("--timeout", o->timeout_s, "give up (and stop the children) after this many seconds")

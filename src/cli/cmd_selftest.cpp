@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "dds_options.hpp"
+#include "tadds/core/error.hpp"
 #include "tadds/dds/participant.hpp"
 
 namespace tadds::cli {
@@ -86,6 +87,9 @@ tadds::AlignmentState make_alignment(int i) {
 }
 
 int run_selftest(const SelftestOptions& o) {
+  if (!o.dds.security_dir.empty() || !o.dds.identity.empty())
+    throw Error(
+        "selftest: --security is not supported (its topics are made per process, and no permissions name them)");
   const auto qos = dds::QosProfiles::load(o.dds.qos_file);
   fmt::print("tadds selftest: QoS file {}, participant profile '{}', domain {}\n", qos.path(),
              o.dds.profiles.participant, o.dds.domain);

@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "dds_options.hpp"
+#include "dds_security.hpp"
 #include "publish_loop.hpp"
 #include "scenario_source.hpp"
 #include "tadds/core/error.hpp"
@@ -67,8 +68,9 @@ int run_simu(const SimuOptions& o) {
       for (const auto& s : sc.simu) ids.push_back(s.sensor_id);
     }
   }
-  const auto qos = dds::QosProfiles::load(o.dds.qos_file);
-  dds::Participant p(qos, o.dds.profiles.participant, o.dds.domain);
+  DdsOptions dopt = o.dds;
+  const auto qos = load_role_profiles(dopt, "simu");
+  dds::Participant p(qos, dopt.profiles.participant, dopt.domain, log_security_events("simu"));
   SimuSet set;
   for (std::uint32_t id : ids) {
     set.add(std::make_unique<dds::SimuPublisher>(p, o.dds.topics.imu, o.dds.profiles.imu_writer, id,

@@ -24,6 +24,8 @@ void register_latency(CLI::App& app, Context& ctx);
 void register_latency_pipeline(CLI::App& latency, Context& ctx);
 void register_echo(CLI::App& app, Context& ctx);
 void register_selftest(CLI::App& app, Context& ctx);
+/// `tadds security init|check` (DDS-Security material, docs/security.md).
+void register_security(CLI::App& app, Context& ctx);
 
 /// Registers a subcommand that is planned but not built yet: it shows in --help marked as such,
 /// accepts any arguments, and says so clearly when run (exit code 3).

@@ -6,11 +6,20 @@ void add_qos_file_and_domain(CLI::App& sub, DdsOptions& opts) {
   sub.add_option("--qos-file", opts.qos_file,
                  "Fast DDS XML profiles file (default: $FASTRTPS_DEFAULT_PROFILES_FILE, else qos/tadds_qos.xml)");
   sub.add_option("--domain", opts.domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
+  sub.add_option("--security", opts.security_dir,
+                 "DDS-Security: directory made by scripts/security-init.sh (CAs, governance, one directory per "
+                 "identity); the secure participant profiles get their files from it (docs/security.md)")
+      ->check(CLI::ExistingDirectory);
+  sub.add_option("--identity", opts.identity,
+                 "DDS-Security: this process's identity in --security DIR (mins, simu-<id>, align, monitor, ...)");
 }
 
 void add_dds_options(CLI::App& sub, DdsOptions& opts) {
   add_qos_file_and_domain(sub, opts);
-  sub.add_option("--qos-participant", opts.profiles.participant, "participant profile name")->capture_default_str();
+  sub.add_option("--qos-participant", opts.profiles.participant,
+                 "participant profile name (with --security the default is tadds.participant.secure)")
+      ->capture_default_str()
+      ->each([&opts](const std::string&) { opts.participant_given = true; });
   sub.add_option("--imu-topic", opts.topics.imu, "ImuSample topic name")->capture_default_str();
   sub.add_option("--nav-topic", opts.topics.nav, "NavSolution topic name")->capture_default_str();
   sub.add_option("--alignment-topic", opts.topics.alignment, "AlignmentState topic name")->capture_default_str();
@@ -27,6 +36,7 @@ std::vector<std::string> dds_args(const DdsOptions& opts) {
                                 "--nav-topic",       opts.topics.nav,
                                 "--alignment-topic", opts.topics.alignment};
   if (!opts.qos_file.empty()) a.insert(a.end(), {"--qos-file", opts.qos_file});
+  if (!opts.security_dir.empty()) a.insert(a.end(), {"--security", opts.security_dir});
   return a;
 }
 

@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
   register_latency(app, ctx);
   register_echo(app, ctx);
   register_selftest(app, ctx);
+  register_security(app, ctx);
 
   try {
     app.parse(argc, argv);

@@ -4,7 +4,7 @@
 // a common start time (start_at_unix_s > 0, system clock), sample k is due at
 // start_at + stamp_k / speed, so several publishers started separately (`tadds run` starts the MINS
 // and the SIMUs as processes) stay in step on the stamps' time base. speed <= 0 means "as fast as
-// the readers take it".
+// the readers take it" (from start_at, when given: publishers flat out still begin together).
 // Stamps drive everything downstream, so pacing changes timing, never results.
 #include <chrono>
 #include <thread>
@@ -21,6 +21,7 @@ class Pacer {
       const double now_unix =
           std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
       started_ = true;
+      start_pending_ = true;
       t0_ = 0;
       wall0_ = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                                       std::chrono::duration<double>(start_at_unix_s - now_unix));
@@ -28,7 +29,11 @@ class Pacer {
   }
   /// Sleeps until the sample stamped `stamp_ns` is due. Returns how late it was released [s].
   double wait_for(core::TimeNs stamp_ns) {
-    if (speed_ <= 0.0) return 0.0;
+    if (speed_ <= 0.0) {
+      if (start_pending_) std::this_thread::sleep_until(wall0_);
+      start_pending_ = false;
+      return 0.0;
+    }
     const auto now = std::chrono::steady_clock::now();
     if (!started_) {
       started_ = true;
@@ -49,6 +54,7 @@ class Pacer {
  private:
   double speed_;
   bool started_ = false;
+  bool start_pending_ = false;  ///< flat out with a start time: wait for it once
   core::TimeNs t0_ = 0;
   std::chrono::steady_clock::time_point wall0_;
 };
