@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <map>
+#include <memory>
+#include <mutex>
 #include <ostream>
 #include <random>
 #include <set>
@@ -18,6 +20,20 @@
 namespace tadds::dds::latency {
 
 namespace lat = tadds::latency;
+
+namespace {
+/// Security events of the secure cases' participants go to the tool's log (one line each).
+SecurityEventCallback security_log(std::ostream& log, const char* side) {
+  auto mu = std::make_shared<std::mutex>();
+  return [&log, side, mu](const SecurityEvent& e) {
+    // The plain baselines share the domain: their refusal by the secure participants is expected.
+    if (e.kind == SecurityEvent::Kind::authenticated || e.subject.empty()) return;
+    std::lock_guard<std::mutex> lk(*mu);
+    fmt::print(log, "tadds latency {}: {}\n", side, e.message);
+    log.flush();
+  };
+}
+}  // namespace
 
 TransportSpec parse_transport_spec(const std::string& text) {
   if (text == "udp") return {"udp", false, "tadds.participant.loopback_udp"};
@@ -271,8 +287,11 @@ PingRun run_ping(const Matrix& m, const PingSettings& s, const std::atomic<bool>
   // Participants: one per transport for the ping side, one more for in-process echoes.
   std::map<std::string, std::unique_ptr<Participant>> ping_p, echo_p;
   for (const auto& t : m.transports) {
-    ping_p[participant_key(t)] = std::make_unique<Participant>(qos, t.participant_profile, m.domain);
-    if (t.in_process) echo_p[participant_key(t)] = std::make_unique<Participant>(qos, t.participant_profile, m.domain);
+    ping_p[participant_key(t)] =
+        std::make_unique<Participant>(qos, t.participant_profile, m.domain, security_log(log, "ping"));
+    if (t.in_process)
+      echo_p[participant_key(t)] =
+          std::make_unique<Participant>(qos, t.participant_profile, m.domain, security_log(log, "echo"));
   }
   const auto specs = build_cases(m, *ping_p.begin()->second, s.same_host);
 
@@ -401,7 +420,9 @@ void serve_pong(const Matrix& m, const PongSettings& s, const std::atomic<bool>&
   if (m.security) qos.set_security(*m.security);
   std::map<std::string, std::unique_ptr<Participant>> parts;
   for (const auto& t : m.transports)
-    if (!t.in_process) parts[participant_key(t)] = std::make_unique<Participant>(qos, t.participant_profile, m.domain);
+    if (!t.in_process)
+      parts[participant_key(t)] =
+          std::make_unique<Participant>(qos, t.participant_profile, m.domain, security_log(log, "pong"));
   if (parts.empty()) throw Error("pong: no inter-process transport to serve (in-process cases bring their own echo)");
   const auto specs = build_cases(m, *parts.begin()->second, true);
 
