@@ -102,8 +102,9 @@ SecuredRun secured_run_with(const std::string& tag,
   r.dir = tadds::test::tmp_dir("sec_" + tag);
   r.pki = r.dir / "pki";
   r.intruders = tadds::test::make_pki(r.pki, r.topics);
-  Background run("run --security " + r.pki.string() + " --reliable --speed max --no-plots --seed 5 --timeout 200 --out " +
-                     (r.dir / "run").string() + common(r.topics),
+  Background run("run --security " + r.pki.string() +
+                     " --reliable --speed max --no-plots --seed 5 --timeout 200 --out " + (r.dir / "run").string() +
+                     common(r.topics),
                  (r.dir / "run.out").string());
   // The alignment participant is up once its log says so.
   for (int i = 0; i < 600 && !has(read_text(r.dir / "run" / "align.log"), "align: domain"); ++i)

@@ -3,9 +3,13 @@
 // file fails with its name and the reason.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "../dds/dds_test_util.hpp"
 #include "security_test_util.hpp"
@@ -242,4 +246,55 @@ TEST(SecurityCli, BadSecurityOptionsFailAtStartSayingWhy) {
   r = run("security check --security " + (p.intruders / "tampered").string() + " --identity simu-1");
   EXPECT_NE(r.rc, 0);
   EXPECT_NE(r.out.find("changed after signing"), std::string::npos) << r.out;
+}
+
+TEST(SecurityHealth, RefusedAndUnauthenticatedPeersAreReportedWithTheirSubject) {
+  const auto& p = pki();
+  std::mutex mu;
+  std::vector<tdds::SecurityEvent> events;
+  const auto q = profiles_with(p.dir, "align");
+  // A short authentication timeout: a peer that announced an identity and is not authenticated
+  // within 1 s is reported.
+  tdds::Participant genuine(
+      q, "tadds.participant.secure_udp", test::test_domain_id(),
+      [&](const tdds::SecurityEvent& e) {
+        std::lock_guard<std::mutex> lk(mu);
+        events.push_back(e);
+      },
+      std::chrono::seconds(1));
+  tdds::Participant self_signed(profiles_with(p.intruders / "selfsigned", "simu-1"), "tadds.participant.secure_udp",
+                                test::test_domain_id());
+  tdds::Participant unsecured(tdds::QosProfiles::load(test::source_qos_file()), "tadds.participant.loopback_udp",
+                              test::test_domain_id());
+  tdds::Participant mins(profiles_with(p.dir, "mins"), "tadds.participant.secure_udp", test::test_domain_id());
+  const auto seen = [&](tdds::SecurityEvent::Kind k, const std::string& subject, const std::string& part) {
+    std::lock_guard<std::mutex> lk(mu);
+    for (const auto& e : events)
+      if (e.kind == k && e.subject == subject && e.message.find(part) != std::string::npos) return true;
+    return false;
+  };
+  using K = tdds::SecurityEvent::Kind;
+  for (int i = 0; i < 300; ++i) {
+    if (seen(K::authentication_failed, "CN=simu-1,O=tadds,C=ZZ", "not authenticated") &&
+        seen(K::authentication_failed, "", "unauthenticated participants may not join") &&
+        seen(K::authenticated, "CN=mins,O=tadds,C=ZZ", "authenticated and authorized"))
+      break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  std::string all;
+  {
+    std::lock_guard<std::mutex> lk(mu);
+    for (const auto& e : events) all += e.message + "\n";
+  }
+  EXPECT_TRUE(seen(K::authentication_failed, "CN=simu-1,O=tadds,C=ZZ", "not authenticated")) << all;
+  EXPECT_TRUE(seen(K::authentication_failed, "", "unauthenticated participants may not join")) << all;
+  EXPECT_TRUE(seen(K::authenticated, "CN=mins,O=tadds,C=ZZ", "authenticated and authorized")) << all;
+  const auto c = genuine.security_counters();
+  EXPECT_EQ(c.authenticated, 1u) << all;
+  EXPECT_EQ(c.authentication_failures, 2u) << all;
+  // Only the authenticated peer has a subject to check writers against.
+  EXPECT_EQ(genuine.remote_subject(tdds::fdds::InstanceHandle_t(mins.get()->guid())).value_or("none"),
+            "CN=mins,O=tadds,C=ZZ");
+  EXPECT_FALSE(genuine.remote_subject(tdds::fdds::InstanceHandle_t(self_signed.get()->guid())).has_value());
+  EXPECT_FALSE(genuine.remote_subject(tdds::fdds::InstanceHandle_t(unsecured.get()->guid())).has_value());
 }
