@@ -127,6 +127,12 @@ SecurityCounters Participant::security_counters() const {
   return monitor_ ? monitor_->counters() : SecurityCounters{};
 }
 
+MatchObserver Participant::match_observer(const std::string& topic) const {
+  if (!monitor_) return {};
+  detail::SecurityMonitor* m = monitor_.get();  // outlives the endpoints (they go first)
+  return [m, topic](const fdds::InstanceHandle_t& remote, bool matched) { m->on_match(topic, remote, matched); };
+}
+
 namespace {
 std::string permission_hint(const SecurityFilesInfo& f, bool publish, const std::string& topic) {
   const auto& topics = publish ? f.publish : f.subscribe;
@@ -220,6 +226,7 @@ void WriterListener::emit(EndpointEvent e) {
 void WriterListener::on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) {
   matched_ = s.current_count;
   const bool up = s.current_count_change > 0;
+  if (observer_) observer_(s.last_subscription_handle, up);
   emit({up ? EndpointEvent::Kind::matched : EndpointEvent::Kind::unmatched,
         topic_,
         s.current_count,
@@ -256,6 +263,7 @@ void ReaderListenerBase::emit(EndpointEvent e) {
 void ReaderListenerBase::on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) {
   matched_ = s.current_count;
   const bool up = s.current_count_change > 0;
+  if (observer_) observer_(s.last_publication_handle, up);
   emit({up ? EndpointEvent::Kind::matched : EndpointEvent::Kind::unmatched,
         topic_,
         s.current_count,

@@ -235,28 +235,51 @@ void SecurityMonitor::onParticipantAuthentication(fdds::DomainParticipant*,
   if (ev) emit(*ev);
 }
 
+namespace {
+template <class List, class G>
+void forget(List& list, const G& g) {
+  list.erase(std::remove(list.begin(), list.end(), g), list.end());
+}
+}  // namespace
+
 void SecurityMonitor::on_publisher_discovery(fdds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) {
   std::lock_guard<std::mutex> lk(mu_);
   const Guid g = info.info.guid();
+  const std::string topic = info.info.topicName().to_string();
+  auto& list = remote_on_topic_[1][topic];
+  forget(list, g);
   if (info.status == rtps::WriterDiscoveryInfo::REMOVED_WRITER) {
     remote_endpoints_.erase(g);
+    matched_.erase(g);
     return;
   }
-  const std::string topic = info.info.topicName().to_string();
   remote_endpoints_[g] = Endpoint{topic, true};
-  last_remote_on_topic_[1][topic] = g;
+  list.push_back(g);
 }
 
 void SecurityMonitor::on_subscriber_discovery(fdds::DomainParticipant*, rtps::ReaderDiscoveryInfo&& info) {
   std::lock_guard<std::mutex> lk(mu_);
   const Guid g = info.info.guid();
+  const std::string topic = info.info.topicName().to_string();
+  auto& list = remote_on_topic_[0][topic];
+  forget(list, g);
   if (info.status == rtps::ReaderDiscoveryInfo::REMOVED_READER) {
     remote_endpoints_.erase(g);
+    matched_.erase(g);
     return;
   }
-  const std::string topic = info.info.topicName().to_string();
   remote_endpoints_[g] = Endpoint{topic, false};
-  last_remote_on_topic_[0][topic] = g;
+  list.push_back(g);
+}
+
+void SecurityMonitor::on_match(const std::string&, const rtps::InstanceHandle_t& remote, bool matched) {
+  Guid g;
+  rtps::iHandle2GUID(g, remote);
+  std::lock_guard<std::mutex> lk(mu_);
+  if (matched)
+    matched_.insert(g);
+  else
+    matched_.erase(g);
 }
 
 void SecurityMonitor::on_log(const fdds::Log::Entry& e) {
@@ -273,10 +296,13 @@ void SecurityMonitor::on_log(const fdds::Log::Entry& e) {
       if (g.guidPrefix == local_ && local != local_endpoints_.end()) {
         const bool ours_reads = e.message.find("for reader") != std::string::npos;
         const std::string& topic = local->second;
-        auto last = last_remote_on_topic_[ours_reads ? 1 : 0].find(topic);
-        if (last == last_remote_on_topic_[ours_reads ? 1 : 0].end()) continue;
-        const Guid remote = last->second;
-        if (!denied_.insert(remote).second) return;
+        const auto& candidates = remote_on_topic_[ours_reads ? 1 : 0][topic];
+        auto it = std::find_if(candidates.rbegin(), candidates.rend(), [&](const Guid& c) {
+          return c.guidPrefix != local_ && matched_.count(c) == 0 && denied_.count(c) == 0;
+        });
+        if (it == candidates.rend()) continue;
+        const Guid remote = *it;
+        denied_.insert(remote);
         ++counters_.access_denied;
         auto r = remotes_.find(remote.guidPrefix);
         ev = SecurityEvent{

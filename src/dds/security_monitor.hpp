@@ -11,7 +11,9 @@
 //     check failed is told);
 //   - Fast DDS's error log (a LogConsumer): "Error validating remote permissions for <GUID>" and
 //     "Security manager returns an error for reader|writer <local GUID>" (a remote endpoint refused
-//     by access control; attributed to the last remote endpoint discovered on that topic);
+//     by access control; attributed to the last remote endpoint discovered on that topic that did
+//     not match a local one: accepted endpoints match in the same discovery step, before the
+//     asynchronous log reaches us);
 //   - a participant discovered with an identity token and not authorized within the timeout.
 #include <chrono>
 #include <condition_variable>
@@ -23,6 +25,7 @@
 #include <set>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "tadds/dds/security.hpp"
 
@@ -41,6 +44,8 @@ class SecurityMonitor : public eprosima::fastdds::dds::DomainParticipantListener
   /// Our own participant (its messages in the log are about our endpoints).
   void set_local(const GuidPrefix& prefix);
   void add_local_endpoint(const Guid& guid, const std::string& topic);
+  /// A local endpoint on `topic` matched (or lost) the remote endpoint `remote`.
+  void on_match(const std::string& topic, const eprosima::fastrtps::rtps::InstanceHandle_t& remote, bool matched);
 
   /// The authenticated subject of the participant with this GUID prefix; nullopt if it is not
   /// (yet) authorized or announced no subject.
@@ -84,7 +89,8 @@ class SecurityMonitor : public eprosima::fastdds::dds::DomainParticipantListener
   GuidPrefix local_{};
   std::map<GuidPrefix, Remote> remotes_;
   std::map<Guid, Endpoint> remote_endpoints_;
-  std::map<std::string, Guid> last_remote_on_topic_[2];  ///< [0] readers, [1] writers
+  std::map<std::string, std::vector<Guid>> remote_on_topic_[2];  ///< [0] readers, [1] writers, in discovery order
+  std::set<Guid> matched_;                                       ///< remote endpoints matched by a local one
   std::map<Guid, std::string> local_endpoints_;
   std::set<Guid> denied_;
   SecurityCounters counters_;

@@ -1,11 +1,14 @@
 #pragma once
 // A `tadds` process in the background with its output in a log file, bounded: stopped (SIGTERM,
-// then SIGKILL after 5 s) when the object goes, so a failing test leaves nothing running.
+// then SIGKILL after 5 s, and the shared memory a killed process left is cleaned) when the object
+// goes, so a failing test leaves nothing running.
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <thread>
 
@@ -49,6 +52,9 @@ class Background {
     if (wait(std::chrono::seconds(5)) < 0) {
       ::kill(pid_, SIGKILL);
       wait(std::chrono::seconds(5));
+      // A killed Fast DDS process leaves its shared-memory segments; this removes those no live
+      // process uses.
+      if (std::system("fastdds shm clean > /dev/null 2>&1") != 0) std::fprintf(stderr, "fastdds shm clean failed\n");
     }
     return rc_;
   }

@@ -67,6 +67,8 @@ struct EndpointEvent {
 };
 const char* to_string(EndpointEvent::Kind kind);
 using EventCallback = std::function<void(const EndpointEvent&)>;
+/// A remote endpoint matched (true) or unmatched (false) a local one.
+using MatchObserver = std::function<void(const fdds::InstanceHandle_t& remote, bool matched)>;
 
 namespace detail {
 class SecurityMonitor;
@@ -101,6 +103,9 @@ class Participant {
   /// it; nullopt if not authenticated (yet), unsecured, or this participant is not secure.
   std::optional<std::string> remote_subject(const fdds::InstanceHandle_t& remote_endpoint) const;
   SecurityCounters security_counters() const;
+  /// What the endpoints on `topic` tell of their matches (secure participants: the monitor tells
+  /// a refused remote endpoint from an accepted one by it); empty otherwise.
+  MatchObserver match_observer(const std::string& topic) const;
 
   /// The topic `name` of type T, created on first use (type registered once).
   template <class T>
@@ -139,11 +144,13 @@ class WriterListener : public fdds::DataWriterListener {
   void on_offered_incompatible_qos(fdds::DataWriter*, const fdds::OfferedIncompatibleQosStatus& s) override;
   void on_liveliness_lost(fdds::DataWriter*, const fdds::LivelinessLostStatus& s) override;
   std::int32_t matched() const { return matched_.load(); }
+  void observe_matches(MatchObserver o) { observer_ = std::move(o); }
 
  private:
   void emit(EndpointEvent e);
   std::string topic_;
   EventCallback cb_;
+  MatchObserver observer_;
   std::atomic<std::int32_t> matched_{0};
 };
 
@@ -158,6 +165,7 @@ class ReaderListenerBase : public fdds::DataReaderListener {
   void on_requested_incompatible_qos(fdds::DataReader*, const fdds::RequestedIncompatibleQosStatus& s) override;
   void on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus& s) override;
   std::int32_t matched() const { return matched_.load(); }
+  void observe_matches(MatchObserver o) { observer_ = std::move(o); }
 
  protected:
   void emit(EndpointEvent e);
@@ -165,6 +173,7 @@ class ReaderListenerBase : public fdds::DataReaderListener {
 
  private:
   EventCallback cb_;
+  MatchObserver observer_;
   std::atomic<std::int32_t> matched_{0};
 };
 
@@ -177,6 +186,7 @@ class Writer {
  public:
   Writer(Participant& p, const std::string& topic, const std::string& profile, EventCallback on_event = {})
       : participant_(p), listener_(topic, std::move(on_event)) {
+    listener_.observe_matches(p.match_observer(topic));
     writer_ = p.create_writer(p.topic<T>(topic), profile, &listener_);
   }
   ~Writer() { participant_.delete_writer(writer_); }
@@ -214,6 +224,7 @@ class Reader : private detail::ReaderListenerBase {
   Reader(Participant& p, const std::string& topic, const std::string& profile, SampleCallback on_sample,
          EventCallback on_event = {})
       : detail::ReaderListenerBase(topic, std::move(on_event)), participant_(p), on_sample_(std::move(on_sample)) {
+    observe_matches(p.match_observer(topic));
     reader_ = p.create_reader(p.topic<T>(topic), profile, this);
   }
   ~Reader() { participant_.delete_reader(reader_); }
