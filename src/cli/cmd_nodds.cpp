@@ -32,6 +32,10 @@ void register_simu(CLI::App& app, Context& ctx) {
 void register_record(CLI::App& app, Context& ctx) {
   register_without_dds(app, ctx, "record", "Record the tadds topics into files");
 }
+void register_security(CLI::App& app, Context& ctx) {
+  register_without_dds(app, ctx, "security", "DDS-Security material (init, check)");
+}
+
 void register_run(CLI::App& app, Context& ctx) {
   register_without_dds(app, ctx, "run", "The all-in-one demo (MINS, SIMU and alignment as processes)");
 }

@@ -1,6 +1,7 @@
 #include "tadds/dds/alignment_node.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ostream.h>
 
 #include <algorithm>
 #include <atomic>
@@ -75,6 +76,7 @@ struct AlignmentNode::Impl {
   void handle(const FinishItem&);
   bool aligned_here(std::uint32_t id) const;
   void check_node_deadlines(std::int64_t now_ns);
+  bool writer_allowed(const ImuItem& m);
   Sensor* sensor(std::uint32_t id, core::TimeNs first_ns);
   void new_aligner(std::uint32_t id, Sensor& s, core::TimeNs first_ns, bool may_resume);
   void publish(std::uint32_t id, const pipeline::AlignmentEstimate& e);
@@ -104,6 +106,9 @@ struct AlignmentNode::Impl {
   std::optional<std::uint32_t> mins_source_;
   bool other_source_logged_ = false;
   std::int64_t next_deadline_check_ns_ = INT64_MAX;  ///< no later than the earliest node deadline
+  /// sensor_identity: verdict per (writer, sensor) once its participant is authenticated; refusals logged once.
+  std::map<std::pair<fdds::InstanceHandle_t, std::uint32_t>, bool> writer_verdict_;
+  std::set<std::pair<fdds::InstanceHandle_t, std::uint32_t>> unverified_logged_;
 
   std::map<std::uint32_t, pipeline::AlignmentEstimate> network_states_;  ///< newest per sensor (resume)
 
@@ -151,6 +156,10 @@ void AlignmentNode::Impl::start() {
   if (!(cfg_.nav_history_s >= 0.0)) throw Error("AlignmentNode: nav_history_s must be >= 0");
   if (!(cfg_.resume_max_age_s > 0.0) || !std::isfinite(cfg_.resume_max_age_s))
     throw Error("AlignmentNode: resume_max_age_s must be finite and > 0");
+  if (cfg_.sensor_identity && !participant_->secure())
+    throw Error(
+        "AlignmentNode: sensor_identity needs a secure participant created by tadds (a DDS-Security profile): it "
+        "records which remote participant is authenticated as whom");
   if (!(cfg_.imu_deadline_periods >= 0.0) || !std::isfinite(cfg_.imu_deadline_periods))
     throw Error("AlignmentNode: imu_deadline_periods must be finite and >= 0 (0: off)");
   // Fixed order: the worker first (readers may deliver at once), then writer, readers.
@@ -427,7 +436,45 @@ void AlignmentNode::Impl::handle(const NavItem& n) {
   for (auto& [id, s] : sensors_) aligner_counters_[id] = s.aligner->counters();
 }
 
+bool AlignmentNode::Impl::writer_allowed(const ImuItem& m) {
+  const auto key = std::make_pair(m.publication, m.sensor_id);
+  auto it = writer_verdict_.find(key);
+  if (it == writer_verdict_.end()) {
+    const std::string want = cfg_.sensor_identity(m.sensor_id);
+    const auto subject = participant_->remote_subject(m.publication);
+    eprosima::fastrtps::rtps::GUID_t writer;
+    eprosima::fastrtps::rtps::iHandle2GUID(writer, m.publication);
+    if (!subject) {
+      // Not authenticated (yet): refused, asked again with the next sample.
+      {
+        std::lock_guard<std::mutex> lk(mutex_);
+        ++counters_.foreign_writer;
+      }
+      if (unverified_logged_.insert(key).second)
+        log(pipeline::LogLevel::kWarn,
+            fmt::format("alignment node: topic '{}': sensor {}: samples of writer {} refused: its participant is not "
+                        "authenticated (only '{}' may publish this sensor)",
+                        cfg_.topics.imu, m.sensor_id, fmt::streamed(writer), want));
+      return false;
+    }
+    const bool ok = subject_common_name(*subject) == want;
+    it = writer_verdict_.emplace(key, ok).first;
+    if (!ok)
+      log(pipeline::LogLevel::kWarn,
+          fmt::format("alignment node: topic '{}': sensor {}: samples of writer {} ({}) refused: only the writer "
+                      "authenticated as '{}' may publish this sensor",
+                      cfg_.topics.imu, m.sensor_id, fmt::streamed(writer), *subject, want));
+  }
+  if (!it->second) {
+    std::lock_guard<std::mutex> lk(mutex_);
+    ++counters_.foreign_writer;
+  }
+  return it->second;
+}
+
 void AlignmentNode::Impl::handle(const ImuItem& m) {
+  // DDS-Security: only the writer authenticated as this sensor's identity reaches its alignment.
+  if (cfg_.sensor_identity && !writer_allowed(m)) return;
   // A sensor found unknown once stays unknown: the installation is not searched again for every sample.
   Sensor* s = unknown_logged_.count(m.sensor_id) ? nullptr : sensor(m.sensor_id, m.s.stamp_ns);
   if (s == nullptr) {

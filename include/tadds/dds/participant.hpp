@@ -10,6 +10,12 @@
 // the same process (that can deadlock in Fast DDS 2.9).
 //
 // Destroy Writers and Readers before their Participant.
+//
+// DDS-Security: a participant profile that names the security plugins (tadds.participant.secure*)
+// gets its files from the profile or from QosProfiles::set_security (--security DIR --identity
+// NAME). Every file is checked before Fast DDS sees it (security.hpp: a bad file fails here with
+// its name and the reason), and the participant watches its remote peers' authentication
+// (remote_subject, security_counters, the SecurityEventCallback).
 
 #include <atomic>
 #include <chrono>
@@ -27,10 +33,12 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "tadds/dds/qos.hpp"
+#include "tadds/dds/security.hpp"
 #include "tadds/dds/types.hpp"
 
 namespace tadds::dds {
@@ -59,11 +67,20 @@ struct EndpointEvent {
 };
 const char* to_string(EndpointEvent::Kind kind);
 using EventCallback = std::function<void(const EndpointEvent&)>;
+/// A remote endpoint matched (true) or unmatched (false) a local one.
+using MatchObserver = std::function<void(const fdds::InstanceHandle_t& remote, bool matched)>;
+
+namespace detail {
+class SecurityMonitor;
+}
 
 class Participant {
  public:
-  /// Creates a participant on `domain_id` from participant profile `profile`.
-  Participant(QosProfiles profiles, const std::string& profile, int domain_id);
+  /// Creates a participant on `domain_id` from participant profile `profile`. With a secure
+  /// profile, `on_security` receives the SecurityEvents (on Fast DDS or monitor threads) and a
+  /// remote participant not authenticated within `auth_timeout` of its discovery is reported.
+  Participant(QosProfiles profiles, const std::string& profile, int domain_id, SecurityEventCallback on_security = {},
+              std::chrono::milliseconds auth_timeout = std::chrono::seconds(10));
   /// Uses a participant the application owns (it stays the application's); only the entities
   /// created here are deleted on destruction.
   Participant(fdds::DomainParticipant* application_participant, QosProfiles profiles);
@@ -76,6 +93,19 @@ class Participant {
   fdds::Subscriber* subscriber() const { return subscriber_; }
   const QosProfiles& profiles() const { return profiles_; }
   int domain_id() const;
+
+  /// True if this participant was created with DDS-Security (a secure profile).
+  bool secure() const { return monitor_ != nullptr; }
+  /// The checked security files (secure participants only).
+  const SecurityFilesInfo& security_files() const { return security_files_; }
+  /// The authenticated certificate subject of the participant of a remote endpoint (e.g. a
+  /// SampleInfo::publication_handle), as that participant announced it and the handshake checked
+  /// it; nullopt if not authenticated (yet), unsecured, or this participant is not secure.
+  std::optional<std::string> remote_subject(const fdds::InstanceHandle_t& remote_endpoint) const;
+  SecurityCounters security_counters() const;
+  /// What the endpoints on `topic` tell of their matches (secure participants: the monitor tells
+  /// a refused remote endpoint from an accepted one by it); empty otherwise.
+  MatchObserver match_observer(const std::string& topic) const;
 
   /// The topic `name` of type T, created on first use (type registered once).
   template <class T>
@@ -94,6 +124,8 @@ class Participant {
   void teardown() noexcept;
 
   QosProfiles profiles_;
+  std::unique_ptr<detail::SecurityMonitor> monitor_;  // outlives participant_ (its listener)
+  SecurityFilesInfo security_files_;
   fdds::DomainParticipant* participant_ = nullptr;
   bool owned_ = false;
   fdds::Publisher* publisher_ = nullptr;
@@ -112,11 +144,13 @@ class WriterListener : public fdds::DataWriterListener {
   void on_offered_incompatible_qos(fdds::DataWriter*, const fdds::OfferedIncompatibleQosStatus& s) override;
   void on_liveliness_lost(fdds::DataWriter*, const fdds::LivelinessLostStatus& s) override;
   std::int32_t matched() const { return matched_.load(); }
+  void observe_matches(MatchObserver o) { observer_ = std::move(o); }
 
  private:
   void emit(EndpointEvent e);
   std::string topic_;
   EventCallback cb_;
+  MatchObserver observer_;
   std::atomic<std::int32_t> matched_{0};
 };
 
@@ -131,6 +165,7 @@ class ReaderListenerBase : public fdds::DataReaderListener {
   void on_requested_incompatible_qos(fdds::DataReader*, const fdds::RequestedIncompatibleQosStatus& s) override;
   void on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus& s) override;
   std::int32_t matched() const { return matched_.load(); }
+  void observe_matches(MatchObserver o) { observer_ = std::move(o); }
 
  protected:
   void emit(EndpointEvent e);
@@ -138,6 +173,7 @@ class ReaderListenerBase : public fdds::DataReaderListener {
 
  private:
   EventCallback cb_;
+  MatchObserver observer_;
   std::atomic<std::int32_t> matched_{0};
 };
 
@@ -150,6 +186,7 @@ class Writer {
  public:
   Writer(Participant& p, const std::string& topic, const std::string& profile, EventCallback on_event = {})
       : participant_(p), listener_(topic, std::move(on_event)) {
+    listener_.observe_matches(p.match_observer(topic));
     writer_ = p.create_writer(p.topic<T>(topic), profile, &listener_);
   }
   ~Writer() { participant_.delete_writer(writer_); }
@@ -187,6 +224,7 @@ class Reader : private detail::ReaderListenerBase {
   Reader(Participant& p, const std::string& topic, const std::string& profile, SampleCallback on_sample,
          EventCallback on_event = {})
       : detail::ReaderListenerBase(topic, std::move(on_event)), participant_(p), on_sample_(std::move(on_sample)) {
+    observe_matches(p.match_observer(topic));
     reader_ = p.create_reader(p.topic<T>(topic), profile, this);
   }
   ~Reader() { participant_.delete_reader(reader_); }
