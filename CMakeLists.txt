@@ -4,7 +4,7 @@ project(tadds VERSION 0.1.0 DESCRIPTION "Transfer alignment over DDS" LANGUAGES 
 # ---- options ---------------------------------------------------------------------------------
 option(TADDS_WITH_DDS "Build the DDS layer (tadds_msgs, tadds_dds) and the DDS subcommands" ON)
 option(TADDS_BUILD_TESTS "Build the GoogleTest suites" ON)
-option(TADDS_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/" ON)
+option(TADDS_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/ (figures in docs/performance.md)" OFF)
 option(TADDS_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (CI turns this on)" OFF)
 set(TADDS_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. 'address,undefined' (empty: none)")
 
@@ -63,9 +63,11 @@ endif()
 
 # ---- install and the exported package: find_package(tadds) -> tadds::core, tadds::dds ---------
 set(TADDS_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/tadds)
-install(DIRECTORY include/tadds DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY qos/ DESTINATION ${TADDS_INSTALL_QOS_DIR} FILES_MATCHING PATTERN "*.xml")
-install(PROGRAMS scripts/security-init.sh DESTINATION ${CMAKE_INSTALL_DATADIR}/tadds/scripts)
+# Headers: each installed library installs its own FILE_SET (src/CMakeLists.txt); nothing else.
+install(FILES qos/tadds_qos.xml DESTINATION ${TADDS_INSTALL_QOS_DIR})
+install(FILES qos/tadds_latency_qos.xml DESTINATION ${TADDS_INSTALL_QOS_DIR})  # `tadds latency`'s
+install(PROGRAMS scripts/security-init.sh scripts/plot_run.py scripts/plot_montecarlo.py scripts/plot_latency.py
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/tadds/scripts)
 install(DIRECTORY idl/ DESTINATION ${CMAKE_INSTALL_DATADIR}/tadds/idl FILES_MATCHING PATTERN "*.idl")
 install(EXPORT taddsTargets NAMESPACE tadds:: DESTINATION ${TADDS_CMAKE_DIR})
 configure_package_config_file(cmake/taddsConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/taddsConfig.cmake

@@ -1,28 +1,39 @@
 #!/usr/bin/env bash
 # Idempotent dependency installer for Debian 12 (bookworm).
 # Installs only the packages that are missing; safe to run again and again.
-#   scripts/install-deps.sh          build + test + demo dependencies
-#   scripts/install-deps.sh --check  only report what is missing (exit 1 if anything is)
+#   scripts/install-deps.sh            build + test + demo dependencies
+#   scripts/install-deps.sh --demo     only what the demo needs (build, run, plots)
+#   scripts/install-deps.sh --check    only report what is missing (exit 1 if anything is)
 set -euo pipefail
 
-PKGS=(
+DEMO=(
   # toolchain
-  build-essential cmake ninja-build pkg-config clang-format git
+  build-essential cmake ninja-build pkg-config git
   # DDS
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   # math, CLI, config, logging
   libeigen3-dev libcli11-dev libyaml-cpp-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
+  # DDS-Security: the PKI (scripts/security-init.sh) and the start-up checks of the files
+  openssl libssl-dev
+  # plots of the demo
+  python3 python3-matplotlib
+)
+PKGS=("${DEMO[@]}"
+  # formatting check
+  clang-format
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
-  # reference tools used by tests, plots
-  python3 python3-numpy python3-pywt python3-matplotlib
+  # reference tools used by tests
+  python3-numpy python3-pywt
   # second DDS vendor for interop tests
   cyclonedds-dev cyclonedds-tools
   # process helpers used by tests
   procps iproute2 time
-  # DDS-Security: the PKI (scripts/security-init.sh) and the start-up checks of the files
-  openssl libssl-dev
 )
+if [[ "${1:-}" == "--demo" ]]; then
+  PKGS=("${DEMO[@]}")
+  shift
+fi
 
 missing=()
 for p in "${PKGS[@]}"; do

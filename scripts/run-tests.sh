@@ -4,7 +4,9 @@
 #   scripts/run-tests.sh --sanitize   the math library's suite under ASan+UBSan, DDS off, in build-asan/
 #                                     (optimised with -O1 and without the Monte Carlo studies, label
 #                                     "study": those run in the full suite; under ASan they take ~15 min)
-# Both build with line tables only (-g1): full -g costs 2x the compile time here (variable tracking).
+# Both build with line tables only (-g1, scripts/build.sh): full -g costs 2x the compile time here.
+# Works before or after scripts/run-demo.sh on the same build/: it turns the tests on, and the
+# demo's objects are reused (the same flags); a run that finds no test fails.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/install-deps.sh"
@@ -25,12 +27,10 @@ if [[ "${1:-}" == "--sanitize" ]]; then
   cmake --build "$dir" -j "$jobs" --target "${targets[@]}"
   export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   cd "$dir"
-  ctest -j "$jobs" --output-on-failure --timeout 900 -L "$labels" -E '_NOT_BUILT$'
+  ctest -j "$jobs" --output-on-failure --timeout 900 --no-tests=error -L "$labels" -E '_NOT_BUILT$'
 else
   dir=$root/build
-  # Line tables only (-g1): enough for backtraces and failure reports, and full -g's variable
-  # tracking doubles the compile time of the Eigen-heavy filter code (62 s vs 39 s per engine).
-  "$root/scripts/build.sh" "$dir" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG"
+  "$root/scripts/build.sh" "$dir" -DTADDS_BUILD_TESTS=ON
   cd "$dir"
-  ctest -j "$jobs" --output-on-failure --timeout 900
+  ctest -j "$jobs" --output-on-failure --timeout 900 --no-tests=error
 fi

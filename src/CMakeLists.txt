@@ -1,28 +1,28 @@
-# ---- tadds_core: the math (no Fast DDS) ---------------------------------------------------------
-configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/tadds/version.hpp @ONLY)
+# ---- the math (no Fast DDS): one static library per module, the graph enforced -----------------
+# core <- denoise, filter <- pipeline <- config <- sim <- study; io on pipeline and sim.
+# Each module sees only the headers of the modules it depends on (cmake/TaddsModule.cmake);
+# tadds::core (target tadds_core) is all of them.
+configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/tadds/version.hpp @ONLY)
+include(TaddsModule)
 
-add_library(tadds_core)
+add_subdirectory(core)      # tadds_base: units, rotations, earth model, mechanization, Markov processes
+add_subdirectory(denoise)   # tadds_denoise
+add_subdirectory(filter)    # tadds_filter
+add_subdirectory(pipeline)  # tadds_pipeline
+add_subdirectory(config)    # tadds_config
+add_subdirectory(sim)       # tadds_sim
+add_subdirectory(study)     # tadds_study
+add_subdirectory(io)        # tadds_io
+
+add_library(tadds_core INTERFACE)
 add_library(tadds::core ALIAS tadds_core)
 set_target_properties(tadds_core PROPERTIES EXPORT_NAME core)
-target_include_directories(tadds_core PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_features(tadds_core PUBLIC cxx_std_17)
-target_link_libraries(tadds_core PUBLIC Eigen3::Eigen PRIVATE yaml-cpp fmt::fmt $<BUILD_INTERFACE:tadds_warnings>)
-# Each module adds its sources to tadds_core.
-add_subdirectory(core)
-add_subdirectory(sim)
-add_subdirectory(denoise)
-add_subdirectory(filter)
-add_subdirectory(pipeline)
-add_subdirectory(config)
-add_subdirectory(study)
-add_subdirectory(io)
-
-install(TARGETS tadds_core EXPORT taddsTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(FILES ${PROJECT_BINARY_DIR}/include/tadds/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/tadds)
+target_link_libraries(tadds_core INTERFACE tadds_base tadds_denoise tadds_filter tadds_pipeline tadds_config tadds_sim
+                                           tadds_study tadds_io)
+get_property(tadds_modules GLOBAL PROPERTY TADDS_MODULES)
+install(TARGETS ${tadds_modules} tadds_core EXPORT taddsTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        FILE_SET HEADERS DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 # ---- tadds_msgs and tadds_dds: generated type support and the DDS layer -------------------------
 if(TADDS_WITH_DDS)
@@ -32,26 +32,14 @@ if(TADDS_WITH_DDS)
     ${PROJECT_SOURCE_DIR}/idl/AlignmentState.idl)
   add_library(tadds::msgs ALIAS tadds_msgs)
   set_target_properties(tadds_msgs PROPERTIES EXPORT_NAME msgs)
-  install(TARGETS tadds_msgs EXPORT taddsTargets
-          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-
-  add_library(tadds_dds)
-  add_library(tadds::dds ALIAS tadds_dds)
-  set_target_properties(tadds_dds PROPERTIES EXPORT_NAME dds)
-  target_link_libraries(tadds_dds PUBLIC tadds_core tadds_msgs fastrtps fastcdr
-                                  PRIVATE fmt::fmt tinyxml2::tinyxml2 OpenSSL::Crypto
-                                  PUBLIC nlohmann_json::nlohmann_json $<BUILD_INTERFACE:tadds_warnings>)
-  target_compile_definitions(tadds_dds PRIVATE
-    TADDS_SOURCE_QOS_FILE="${TADDS_SOURCE_QOS_DIR}/tadds_qos.xml"
-    TADDS_INSTALL_QOS_FILE="${CMAKE_INSTALL_PREFIX}/${TADDS_INSTALL_QOS_DIR}/tadds_qos.xml")
-  add_subdirectory(dds)
-  add_subdirectory(dds/latency)  # tadds_latency_msgs, tadds_dds_latency (internal, `tadds latency`)
-  install(TARGETS tadds_dds EXPORT taddsTargets
-          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  add_subdirectory(dds)  # tadds_dds
+  install(TARGETS tadds_msgs tadds_dds EXPORT taddsTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          FILE_SET HEADERS DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endif()
 
-# ---- tadds_latency: statistics and drivers of `tadds latency`, no DDS (internal) ----------------
-add_subdirectory(latency)
+# ---- the latency experiment tool (`tadds latency`): its own modules, not installed ---------------
+add_subdirectory(latency)  # tadds_latency (no DDS), tadds_latency_dds
 
 # ---- the tadds command-line tool ----------------------------------------------------------------
 add_subdirectory(cli)

@@ -3,10 +3,12 @@
 # PROPERTIES go to every discovered test (e.g. FIXTURES_REQUIRED <fixture>).
 # One label per test: a list of labels does not survive gtest_discover_tests (it splits it);
 # name sub-groups "dds-latency", "dds-interop" so that -L dds still matches them.
+set(TADDS_TEST_COMMON_DIR ${CMAKE_CURRENT_SOURCE_DIR}/common)
 function(tadds_add_test)
   cmake_parse_arguments(ARG "" "NAME" "SOURCES;LIBS;LABELS;PROPERTIES" ${ARGN})
   add_executable(${ARG_NAME} ${ARG_SOURCES})
   target_link_libraries(${ARG_NAME} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main tadds_warnings)
+  target_include_directories(${ARG_NAME} PRIVATE ${TADDS_TEST_COMMON_DIR})
   target_compile_definitions(${ARG_NAME} PRIVATE
     TADDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" TADDS_BINARY_DIR="${PROJECT_BINARY_DIR}"
     TADDS_CLI="$<TARGET_FILE:tadds>")
@@ -36,6 +38,14 @@ endif()
 add_test(NAME core_has_no_dds_include
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_dds.cmake)
 set_tests_properties(core_has_no_dds_include PROPERTIES LABELS "core;lint")
+
+# Every repository path the docs, the README and the code's comments name exists.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME named_paths_exist COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/scripts/check-paths.py
+                                          ${PROJECT_SOURCE_DIR})
+  set_tests_properties(named_paths_exist PROPERTIES LABELS "lint")
+endif()
 
 # find_package(tadds) from an install prefix: a consumer project builds and runs.
 if(TADDS_WITH_DDS)

@@ -10,12 +10,14 @@ add_executable(tadds
   supervisor.cpp
   scenario_source.cpp
   align_common.cpp
+  scripts.cpp
   dds_options.cpp)
 target_link_libraries(tadds PRIVATE tadds_core tadds_latency CLI11::CLI11 fmt::fmt spdlog::spdlog tadds_warnings)
+target_compile_definitions(tadds PRIVATE TADDS_SOURCE_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 if(TADDS_WITH_DDS)
   target_sources(tadds PRIVATE cmd_selftest.cpp cmd_echo.cpp cmd_mins.cpp cmd_simu.cpp pacer.cpp
     cmd_align_live.cpp cmd_run.cpp cmd_record.cpp cmd_latency_pipeline.cpp dds_security.cpp cmd_security.cpp)
-  target_link_libraries(tadds PRIVATE tadds_dds tadds_dds_latency)
+  target_link_libraries(tadds PRIVATE tadds_dds tadds_latency_dds)
   target_compile_definitions(tadds PRIVATE TADDS_WITH_DDS=1
     TADDS_SECURITY_INIT_SOURCE="${PROJECT_SOURCE_DIR}/scripts/security-init.sh"
     TADDS_SECURITY_INIT_INSTALL="${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/tadds/scripts/security-init.sh")

@@ -1,4 +1,4 @@
-// tadds denoise: the paper's db8 wavelet cascade on an IMU file, batch or streaming (issue #4).
+// tadds denoise: the paper's db8 wavelet cascade on an IMU file, batch or streaming.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 

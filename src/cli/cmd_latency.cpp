@@ -22,9 +22,10 @@
 
 #include "dds_options.hpp"
 #include "tadds/core/error.hpp"
-#include "tadds/dds/latency/experiment.hpp"
+#include "tadds/core/files.hpp"
 #include "tadds/latency/plot.hpp"
 #include "tadds/latency/process.hpp"
+#include "tadds/latency_dds/experiment.hpp"
 
 namespace tadds::cli {
 
@@ -243,7 +244,7 @@ int run_local(const MatrixOptions& mo, PingOptions po) {
   // The peer is started before this process creates any DDS entity, so it inherits none.
   std::unique_ptr<lat::ChildProcess> peer;
   if (any_ipc) {
-    std::vector<std::string> argv{lat::self_executable(), "latency", "pong"};
+    std::vector<std::string> argv{core::executable_path(), "latency", "pong"};
     for (auto& a : matrix_args(m, mo)) argv.push_back(a);
     for (const char* a : {"--udp-bind", "127.0.0.1", "--udp-port", "0", "--echo-handoff"}) argv.emplace_back(a);
     argv.push_back(po.echo_handoff);

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <condition_variable>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -29,6 +30,7 @@
 #include "tadds/dds/alignment_node.hpp"
 #include "tadds/dds/convert.hpp"
 #include "tadds/dds/publishers.hpp"
+#include "tadds/latency/report.hpp"
 #include "tadds/latency/stats.hpp"
 #include "tadds/sim/simulate.hpp"
 
@@ -49,180 +51,206 @@ std::int64_t now_ns() {
       .count();
 }
 
-int run_pipeline(PipelineOptions o) {
-  const std::string tag = std::to_string(::getpid());
-  if (o.dds.topics.imu == dds::kImuTopic) o.dds.topics.imu = "tadds/latency/pipeline/imu_" + tag;
-  if (o.dds.topics.nav == dds::kNavTopic) o.dds.topics.nav = "tadds/latency/pipeline/nav_" + tag;
-  if (o.dds.topics.alignment == dds::kAlignmentTopic)
-    o.dds.topics.alignment = "tadds/latency/pipeline/alignment_" + tag;
-  if (!o.dds.security_dir.empty() || !o.dds.identity.empty())
-    throw CLI::ValidationError("--security",
-                               "not supported by latency pipeline (its one participant publishes as MINS and SIMU "
-                               "and reads the states: no least-privilege identity does all three)");
-  const sim::Scenario sc = sim::default_scenario();
-  if (!(o.duration_s > o.warmup_s) || o.duration_s > 96.0)
-    throw CLI::ValidationError("--duration", "must exceed --warmup and be at most the 96 s flight");
-  sim::SimOptions sopt;
-  sopt.simu_truth = false;
-  sopt.imu_ideal = false;
-  const sim::SimResult r = sim::simulate(sc, 1, sopt);
-  const auto qos = dds::QosProfiles::load(o.dds.qos_file);
-
-  dds::Participant part(qos, o.dds.profiles.participant, o.dds.domain);
-  std::mutex mu;
-  std::unordered_map<core::TimeNs, std::int64_t> sent;  // IMU stamp -> intended publication time
-  std::vector<double> lat_ns;
-  std::uint64_t states = 0, unmatched = 0;
-  double denoise_delay_s = 0.0;
-  const core::TimeNs warm_ns = static_cast<core::TimeNs>(o.warmup_s * 1e9);
-  dds::Reader<tadds::AlignmentState> reader(
-      part, o.dds.topics.alignment, o.dds.profiles.alignment_reader,
-      [&](const tadds::AlignmentState& m, const dds::fdds::SampleInfo&) {
-        const std::int64_t t = now_ns();
-        std::lock_guard<std::mutex> lk(mu);
-        ++states;
-        denoise_delay_s = m.denoise_delay_s();
-        auto it = sent.find(m.stamp_ns());
-        if (it == sent.end()) {
-          ++unmatched;
-          return;
-        }
-        if (m.stamp_ns() >= warm_ns) lat_ns.push_back(static_cast<double>(t - it->second) - m.denoise_delay_s() * 1e9);
-      });
-  dds::MinsPublisher mins(part, o.dds.topics.nav, o.dds.profiles.nav_writer, 1);
-  dds::SimuPublisher simu(part, o.dds.topics.imu, o.dds.profiles.imu_writer, sc.simu[0].sensor_id);
-
-  ScopedStopSignals signals;
-  Supervisor sup;
-  std::unique_ptr<dds::AlignmentNode> node;
-  if (o.placement == "ipc") {
-    std::error_code ec;
-    const std::string exe = std::filesystem::read_symlink("/proc/self/exe", ec).string();
-    // The child knows what any aligner knows: the installation, as a file.
-    const std::string inst_path =
-        (std::filesystem::temp_directory_path() / ("tadds-latency-pipeline-" + tag + "-installation.yaml")).string();
-    core::write_file_atomic(inst_path, config::installation_to_yaml(sc.installation), "installation");
-    std::vector<std::string> argv = {exe,
-                                     "align",
-                                     "--installation",
-                                     inst_path,
-                                     "--calibration",
-                                     "",
-                                     "--no-resume",
-                                     "--qos-imu-reader",
-                                     o.dds.profiles.imu_reader,
-                                     "--qos-nav-reader",
-                                     o.dds.profiles.nav_reader,
-                                     "--qos-alignment-writer",
-                                     o.dds.profiles.alignment_writer,
-                                     "--variant",
-                                     o.variant,
-                                     "--exit-when-done"};
-    const auto common = dds_args(o.dds);
-    argv.insert(argv.end(), common.begin(), common.end());
-    const std::string log =
-        (std::filesystem::temp_directory_path() / ("tadds-latency-pipeline-" + tag + ".log")).string();
-    sup.spawn("align", argv, log);
-  } else {
-    dds::AlignmentNodeConfig cfg;
-    cfg.topics = o.dds.topics;
-    cfg.profiles = o.dds.profiles;
-    cfg.installation = sc.installation;
-    for (auto& st : cfg.installation.stations) st.filter.model = o.variant;
-    cfg.sensor_ids = {sc.simu[0].sensor_id};
-    cfg.resume = false;
-    node = std::make_unique<dds::AlignmentNode>(qos, o.dds.domain, cfg);
+/// One pipeline latency run: the aligner (a `tadds align` child, or in process), the publishers
+/// of a fixed-rate flight, the reader that matches each state to its IMU sample, the report.
+class PipelineRun {
+ public:
+  explicit PipelineRun(PipelineOptions o) : o_(std::move(o)), tag_(std::to_string(::getpid())) {
+    if (o_.dds.topics.imu == dds::kImuTopic) o_.dds.topics.imu = "tadds/latency/pipeline/imu_" + tag_;
+    if (o_.dds.topics.nav == dds::kNavTopic) o_.dds.topics.nav = "tadds/latency/pipeline/nav_" + tag_;
+    if (o_.dds.topics.alignment == dds::kAlignmentTopic)
+      o_.dds.topics.alignment = "tadds/latency/pipeline/alignment_" + tag_;
+    if (!o_.dds.security_dir.empty() || !o_.dds.identity.empty())
+      throw CLI::ValidationError("--security",
+                                 "not supported by latency pipeline (its one participant publishes as MINS and SIMU "
+                                 "and reads the states: no least-privilege identity does all three)");
+    if (!(o_.duration_s > o_.warmup_s) || o_.duration_s > 96.0)
+      throw CLI::ValidationError("--duration", "must exceed --warmup and be at most the 96 s flight");
   }
-  if (!mins.writer().wait_for_readers(1, std::chrono::seconds(15)) ||
-      !simu.writer().wait_for_readers(1, std::chrono::seconds(15)) ||
-      !reader.wait_for_writers(1, std::chrono::seconds(15)))
-    throw Error("latency pipeline: the alignment participant did not match within 15 s");
 
-  // Fixed rate: every sample is due at t0 + its stamp, whatever happened to the previous one.
-  const auto& imu = r.simu[0].imu;
-  const core::TimeNs end_ns = static_cast<core::TimeNs>(o.duration_s * 1e9);
-  const auto t0 = std::chrono::steady_clock::now() + std::chrono::milliseconds(100);
-  std::size_t i = 0, k = 0;
-  double max_late_s = 0.0;
-  while (!stop_requested()) {
-    const bool nav_next = i < r.mins.size() && (k >= imu.size() || r.mins[i].stamp_ns <= imu[k].stamp_ns);
-    const core::TimeNs st = nav_next ? r.mins[i].stamp_ns : (k < imu.size() ? imu[k].stamp_ns : end_ns);
-    if (st >= end_ns) break;
-    const auto due = t0 + std::chrono::nanoseconds(st);
-    std::this_thread::sleep_until(due);
-    max_late_s = std::max(max_late_s, std::chrono::duration<double>(std::chrono::steady_clock::now() - due).count());
-    if (nav_next) {
-      mins.publish(r.mins[i++]);
-    } else {
-      {
-        // From the intended send time (as the ping-pong cases): a late release counts as latency,
-        // and a sample published late cannot make the delay-subtracted figure negative.
-        std::lock_guard<std::mutex> lk(mu);
-        sent[imu[k].stamp_ns] = std::chrono::duration_cast<std::chrono::nanoseconds>(due.time_since_epoch()).count();
+  int operator()() {
+    sim::SimOptions sopt;
+    sopt.simu_truth = false;
+    sopt.imu_ideal = false;
+    const sim::SimResult r = sim::simulate(sc_, 1, sopt);
+    const auto qos = dds::QosProfiles::load(o_.dds.qos_file);
+    dds::Participant part(qos, o_.dds.profiles.participant, o_.dds.domain);
+    dds::Reader<tadds::AlignmentState> reader(
+        part, o_.dds.topics.alignment, o_.dds.profiles.alignment_reader,
+        [this](const tadds::AlignmentState& m, const dds::fdds::SampleInfo&) { on_state(m); });
+    dds::MinsPublisher mins(part, o_.dds.topics.nav, o_.dds.profiles.nav_writer, 1);
+    dds::SimuPublisher simu(part, o_.dds.topics.imu, o_.dds.profiles.imu_writer, sc_.simu[0].sensor_id);
+    ScopedStopSignals signals;
+    start_aligner(qos);
+    if (!mins.writer().wait_for_readers(1, std::chrono::seconds(15)) ||
+        !simu.writer().wait_for_readers(1, std::chrono::seconds(15)) ||
+        !reader.wait_for_writers(1, std::chrono::seconds(15)))
+      throw Error("latency pipeline: the alignment participant did not match within 15 s");
+    const core::TimeNs last = publish(r, mins, simu);
+    // The last states: until one covers the last grid instant before the last sample published.
+    const core::TimeNs period = core::s_to_ns(0.1);
+    {
+      std::unique_lock<std::mutex> lk(mu_);
+      cv_.wait_for(lk, std::chrono::seconds(3), [&] { return last_state_ns_ + period + delay_ns_ >= last; });
+    }
+    node_.reset();
+    if (o_.placement == "ipc") sup_.stop_all(std::chrono::seconds(5));
+    return report();
+  }
+
+ private:
+  void on_state(const tadds::AlignmentState& m) {
+    const std::int64_t t = now_ns();
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      ++states_;
+      denoise_delay_s_ = m.denoise_delay_s();
+      delay_ns_ = core::s_to_ns(m.denoise_delay_s());
+      last_state_ns_ = std::max(last_state_ns_, m.stamp_ns());
+      auto it = sent_.find(m.stamp_ns());
+      if (it == sent_.end()) {
+        ++unmatched_;
+      } else if (m.stamp_ns() >= core::s_to_ns(o_.warmup_s)) {
+        lat_ns_.push_back(static_cast<double>(t - it->second) - m.denoise_delay_s() * 1e9);
       }
-      simu.publish(imu[k++]);
+    }
+    cv_.notify_all();
+  }
+
+  void start_aligner(const dds::QosProfiles& qos) {
+    if (o_.placement == "ipc") {
+      // The child knows what any aligner knows: the installation, as a file.
+      const std::string inst_path =
+          (std::filesystem::temp_directory_path() / ("tadds-latency-pipeline-" + tag_ + "-installation.yaml")).string();
+      core::write_file_atomic(inst_path, config::installation_to_yaml(sc_.installation), "installation");
+      std::vector<std::string> argv = {core::executable_path(),
+                                       "align",
+                                       "--installation",
+                                       inst_path,
+                                       "--calibration",
+                                       "",
+                                       "--no-resume",
+                                       "--qos-imu-reader",
+                                       o_.dds.profiles.imu_reader,
+                                       "--qos-nav-reader",
+                                       o_.dds.profiles.nav_reader,
+                                       "--qos-alignment-writer",
+                                       o_.dds.profiles.alignment_writer,
+                                       "--variant",
+                                       o_.variant,
+                                       "--exit-when-done"};
+      const auto common = dds_args(o_.dds);
+      argv.insert(argv.end(), common.begin(), common.end());
+      sup_.spawn("align", argv,
+                 (std::filesystem::temp_directory_path() / ("tadds-latency-pipeline-" + tag_ + ".log")).string());
+    } else {
+      dds::AlignmentNodeConfig cfg;
+      cfg.topics = o_.dds.topics;
+      cfg.profiles = o_.dds.profiles;
+      cfg.installation = sc_.installation;
+      for (auto& st : cfg.installation.stations) st.filter.model = o_.variant;
+      cfg.sensor_ids = {sc_.simu[0].sensor_id};
+      cfg.resume = false;
+      node_ = std::make_unique<dds::AlignmentNode>(qos, o_.dds.domain, cfg);
     }
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the last states
-  std::vector<double> v;
-  std::uint64_t n_states = 0, n_unmatched = 0;
-  {
-    std::lock_guard<std::mutex> lk(mu);
-    v = lat_ns;
-    n_states = states;
-    n_unmatched = unmatched;
+
+  /// Fixed rate: every sample is due at t0 + its stamp, whatever happened to the previous one.
+  /// Returns the stamp of the last IMU sample published.
+  core::TimeNs publish(const sim::SimResult& r, dds::MinsPublisher& mins, dds::SimuPublisher& simu) {
+    const auto& imu = r.simu[0].imu;
+    const core::TimeNs end_ns = core::s_to_ns(o_.duration_s);
+    const auto t0 = std::chrono::steady_clock::now() + std::chrono::milliseconds(100);
+    std::size_t i = 0, k = 0;
+    core::TimeNs last = 0;
+    while (!stop_requested()) {
+      const bool nav_next = i < r.mins.size() && (k >= imu.size() || r.mins[i].stamp_ns <= imu[k].stamp_ns);
+      const core::TimeNs st = nav_next ? r.mins[i].stamp_ns : (k < imu.size() ? imu[k].stamp_ns : end_ns);
+      if (st >= end_ns) break;
+      const auto due = t0 + std::chrono::nanoseconds(st);
+      std::this_thread::sleep_until(due);
+      max_late_s_ =
+          std::max(max_late_s_, std::chrono::duration<double>(std::chrono::steady_clock::now() - due).count());
+      if (nav_next) {
+        mins.publish(r.mins[i++]);
+      } else {
+        {
+          // From the intended send time (as the ping-pong cases): a late release counts as latency,
+          // and a sample published late cannot make the delay-subtracted figure negative.
+          std::lock_guard<std::mutex> lk(mu_);
+          sent_[imu[k].stamp_ns] = std::chrono::duration_cast<std::chrono::nanoseconds>(due.time_since_epoch()).count();
+        }
+        last = imu[k].stamp_ns;
+        simu.publish(imu[k++]);
+      }
+    }
+    return last;
   }
-  node.reset();
-  if (o.placement == "ipc") sup.stop_all(std::chrono::seconds(5));
-  if (v.empty()) {
-    std::cerr << "tadds latency pipeline: no alignment state arrived after the warm-up\n";
-    return 1;
+
+  int report() {
+    std::vector<double> v;
+    std::uint64_t n_states = 0, n_unmatched = 0;
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      v = lat_ns_;
+      n_states = states_;
+      n_unmatched = unmatched_;
+    }
+    if (v.empty()) {
+      std::cerr << "tadds latency pipeline: no alignment state arrived after the warm-up\n";
+      return 1;
+    }
+    const auto s = tadds::latency::summarize(v, "pipeline latency");
+    const auto us = [](double x) { return x * 1e-3; };
+    std::cout << fmt::format(
+        "tadds latency pipeline: SIMU sample published -> AlignmentState received ({} alignment participant, "
+        "variant {}, participant profile {}), {:.0f} s at 200 Hz after {:.0f} s warm-up\n",
+        o_.placement == "ipc" ? "`tadds align` process" : "in-process", o_.variant, o_.dds.profiles.participant,
+        o_.duration_s - o_.warmup_s, o_.warmup_s);
+    std::cout << fmt::format(
+        "  states {} (measured {}, unmatched {}), denoiser delay subtracted {:.3f} s, publisher max lateness {:.2f} "
+        "ms\n",
+        n_states, s.count, n_unmatched, denoise_delay_s_, max_late_s_ * 1e3);
+    std::cout << fmt::format(
+        "  latency [us]: min {:.0f}  p50 {:.0f}  p90 {:.0f}  p99 {:.0f}  p99.9 {:.0f}  max {:.0f}  mean {:.0f}  stdev "
+        "{:.0f}\n",
+        us(s.min), us(s.p50), us(s.p90), us(s.p99), us(s.p999), us(s.max), us(s.mean), us(s.stdev));
+    if (!o_.out_dir.empty()) {
+      std::filesystem::create_directories(o_.out_dir);
+      std::ofstream csv(std::filesystem::path(o_.out_dir) / "pipeline_raw.csv");
+      csv << "latency_ns\n";
+      for (double x : v) csv << fmt::format("{:.0f}\n", x);
+      nlohmann::json j = {{"what", "SIMU sample publication to AlignmentState reception, minus the denoiser delay"},
+                          {"placement", o_.placement},
+                          {"variant", o_.variant},
+                          {"participant_profile", o_.dds.profiles.participant},
+                          {"imu_writer", o_.dds.profiles.imu_writer},
+                          {"imu_reader", o_.dds.profiles.imu_reader},
+                          {"duration_s", o_.duration_s},
+                          {"warmup_s", o_.warmup_s},
+                          {"states", n_states},
+                          {"denoise_delay_s", denoise_delay_s_},
+                          {"latency_ns", tadds::latency::to_json(s)}};
+      std::ofstream(std::filesystem::path(o_.out_dir) / "pipeline_summary.json") << j.dump(2) << "\n";
+      std::cout << "  raw data and summary in " << o_.out_dir << "\n";
+    }
+    return 0;
   }
-  const auto s = tadds::latency::summarize(v, "pipeline latency");
-  const auto us = [](double x) { return x * 1e-3; };
-  std::cout << fmt::format(
-      "tadds latency pipeline: SIMU sample published -> AlignmentState received ({} alignment participant, "
-      "variant {}, participant profile {}), {:.0f} s at 200 Hz after {:.0f} s warm-up\n",
-      o.placement == "ipc" ? "`tadds align` process" : "in-process", o.variant, o.dds.profiles.participant,
-      o.duration_s - o.warmup_s, o.warmup_s);
-  std::cout << fmt::format(
-      "  states {} (measured {}, unmatched {}), denoiser delay subtracted {:.3f} s, publisher max lateness {:.2f} "
-      "ms\n",
-      n_states, s.count, n_unmatched, denoise_delay_s, max_late_s * 1e3);
-  std::cout << fmt::format(
-      "  latency [us]: min {:.0f}  p50 {:.0f}  p90 {:.0f}  p99 {:.0f}  p99.9 {:.0f}  max {:.0f}  mean {:.0f}  stdev "
-      "{:.0f}\n",
-      us(s.min), us(s.p50), us(s.p90), us(s.p99), us(s.p999), us(s.max), us(s.mean), us(s.stdev));
-  if (!o.out_dir.empty()) {
-    std::filesystem::create_directories(o.out_dir);
-    std::ofstream csv(std::filesystem::path(o.out_dir) / "pipeline_raw.csv");
-    csv << "latency_ns\n";
-    for (double x : v) csv << fmt::format("{:.0f}\n", x);
-    nlohmann::json j = {{"what", "SIMU sample publication to AlignmentState reception, minus the denoiser delay"},
-                        {"placement", o.placement},
-                        {"variant", o.variant},
-                        {"participant_profile", o.dds.profiles.participant},
-                        {"imu_writer", o.dds.profiles.imu_writer},
-                        {"imu_reader", o.dds.profiles.imu_reader},
-                        {"duration_s", o.duration_s},
-                        {"warmup_s", o.warmup_s},
-                        {"states", n_states},
-                        {"denoise_delay_s", denoise_delay_s},
-                        {"latency_ns",
-                         {{"count", s.count},
-                          {"min", s.min},
-                          {"p50", s.p50},
-                          {"p90", s.p90},
-                          {"p99", s.p99},
-                          {"p999", s.p999},
-                          {"max", s.max},
-                          {"mean", s.mean},
-                          {"stdev", s.stdev}}}};
-    std::ofstream(std::filesystem::path(o.out_dir) / "pipeline_summary.json") << j.dump(2) << "\n";
-    std::cout << "  raw data and summary in " << o.out_dir << "\n";
-  }
-  return 0;
-}
+
+  PipelineOptions o_;
+  const std::string tag_;
+  const sim::Scenario sc_ = sim::default_scenario();
+  Supervisor sup_;
+  std::unique_ptr<dds::AlignmentNode> node_;
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::unordered_map<core::TimeNs, std::int64_t> sent_;  // IMU stamp -> intended publication time
+  std::vector<double> lat_ns_;
+  std::uint64_t states_ = 0, unmatched_ = 0;
+  double denoise_delay_s_ = 0.0;
+  core::TimeNs delay_ns_ = 0, last_state_ns_ = 0;
+  double max_late_s_ = 0.0;
+};
 
 }  // namespace
 
@@ -248,7 +276,7 @@ void register_latency_pipeline(CLI::App& latency, Context& ctx) {
   add_dds_options(*sub, o->dds);
   add_profile_option(*sub, "--qos-imu-writer", o->dds.profiles.imu_writer, "ImuSample writer");
   add_profile_option(*sub, "--qos-imu-reader", o->dds.profiles.imu_reader, "ImuSample reader (alignment side)");
-  sub->callback([o, &ctx] { ctx.exit_code = run_pipeline(*o); });
+  sub->callback([o, &ctx] { ctx.exit_code = PipelineRun(*o)(); });
 }
 
 }  // namespace tadds::cli

@@ -91,7 +91,7 @@ core::NavState init_from_file(const std::string& path, core::TimeNs t_ns) {
     const double t = r.get(ct);
     if (std::isnan(first)) first = t;
     last = t;
-    if (std::llabs(io::seconds_to_ns(t) - t_ns) > 1000) continue;
+    if (std::llabs(core::s_to_ns(t) - t_ns) > 1000) continue;
     core::NavState s;
     s.lat_rad = r.get(clat);
     s.lon_rad = r.get(clon);
@@ -117,7 +117,7 @@ int run_navigate(const NavigateArgs& a) {
   io::ImuCsvReader in(a.imu);
   auto first = in.next();
   if (!first) throw Error(fmt::format("{}: no IMU samples", a.imu));
-  const core::TimeNs t0 = first->stamp_ns - io::seconds_to_ns(first->dt_s);
+  const core::TimeNs t0 = first->stamp_ns - core::s_to_ns(first->dt_s);
   core::NavState init = a.init.empty() ? init_from_file(a.init_from, t0) : parse_init(a.init);
   init.stamp_ns = t0;
   core::MechanizationOptions opt;

@@ -32,7 +32,9 @@
 #include "dds_security.hpp"
 #include "pacer.hpp"
 #include "scenario_source.hpp"
+#include "scripts.hpp"
 #include "signals.hpp"
+#include "state_watch.hpp"
 #include "supervisor.hpp"
 #include "tadds/config/installation.hpp"
 #include "tadds/config/tuning.hpp"
@@ -62,317 +64,318 @@ struct RunOptions {
   DdsOptions dds;
 };
 
-const char* kPlotScript = R"PY(#!/usr/bin/env python3
-# Plots of a `tadds run`: per SIMU, the mounting misalignment error (truth - estimate) and the
-# filter's 1-sigma, per axis. Usage: plot_run.py RUN_DIR SENSOR_ID[,SENSOR_ID...]
-import sys, os
-import numpy as np
-import matplotlib
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt
-
-def load(path):
-    # The first lines are '#' comments (what wrote the file), then the header row.
-    with open(path) as f:
-        return np.genfromtxt([l for l in f if not l.startswith("#")], delimiter=",", names=True)
-
-d, ids = sys.argv[1], sys.argv[2].split(",")
-AM = 180.0 * 60.0 / np.pi
-for sid in ids:
-    est = load(os.path.join(d, "align_%s.csv" % sid))
-    tru = load(os.path.join(d, "truth_%s.csv" % sid))
-    fig, ax = plt.subplots(3, 1, figsize=(9, 8), sharex=True)
-    for i, a in enumerate("xyz"):
-        z = np.interp(est["t_s"], tru["t_s"], tru["zeta_%s_rad" % a])
-        err = (z - est["zeta_%s_rad" % a]) * AM
-        sig = est["zeta_sigma_%s_rad" % a] * AM
-        ax[i].plot(est["t_s"], err, label="error (truth - estimate)")
-        ax[i].plot(est["t_s"], sig, "k--", lw=0.8, label="filter 1 sigma")
-        ax[i].plot(est["t_s"], -sig, "k--", lw=0.8)
-        ax[i].set_ylabel("zeta_%s [arcmin]" % a)
-        ax[i].set_ylim(-max(5.0, 3 * np.nanmedian(sig)), max(5.0, 3 * np.nanmedian(sig)))
-        ax[i].grid(True, alpha=0.3)
-    ax[0].legend(loc="upper right")
-    ax[0].set_title("tadds run: mounting misalignment of SIMU %s over DDS" % sid)
-    ax[2].set_xlabel("time [s]")
-    fig.tight_layout()
-    out = os.path.join(d, "alignment_%s.png" % sid)
-    fig.savefig(out, dpi=90)
-    print(out)
-)PY";
-
-std::string self_exe() {
-  std::error_code ec;
-  const auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (ec) throw Error("tadds run: cannot find its own executable (/proc/self/exe): " + ec.message());
-  return p.string();
-}
-
-std::vector<std::string> scenario_args(const RunOptions& o, bool with_seed) {
-  std::vector<std::string> a;
-  if (!o.scenario.path.empty()) a.insert(a.end(), {"--scenario", o.scenario.path});
-  if (with_seed && o.scenario.seed) a.insert(a.end(), {"--seed", std::to_string(*o.scenario.seed)});
-  return a;
-}
-
 std::string arcmin3(const core::Vec3& v, const char* fmtstr = "{:+6.2f}") {
   return fmt::format(fmt::runtime(std::string(fmtstr) + " " + fmtstr + " " + fmtstr), units::to_arcmin(v.x()),
                      units::to_arcmin(v.y()), units::to_arcmin(v.z()));
 }
 
-int run_run(const RunOptions& o) {
-  const double speed = parse_speed(o.speed);
-  if (speed == 0.0 && !o.reliable) {
-    throw CLI::ValidationError("--speed", "'max' needs --reliable (best-effort IMU samples would be dropped)");
-  }
-  const sim::Scenario sc = load_scenario_choice(o.scenario);
-  const std::uint64_t seed = seed_of(o.scenario, sc);
-  const double mins_wait = o.mins_wait_s > 0.0 ? o.mins_wait_s : (speed == 0.0 ? 1e6 : std::max(1.0, speed / 2.0));
-  const std::filesystem::path dir(o.out_dir);
-  std::filesystem::create_directories(dir);
-  // The states of an earlier run in this directory are outputs, not inputs of this one.
-  for (const auto& f : std::filesystem::directory_iterator(dir)) {
-    const std::string n = f.path().filename().string();
-    if ((n.rfind("align_", 0) == 0 && f.path().extension() == ".csv") || n == "calibration.yaml")
-      std::filesystem::remove(f.path());
-  }
-  // The alignment participant knows what an integrator's would: the installation, as a file.
-  const std::string installation_file = (dir / "installation.yaml").string();
-  core::write_file_atomic(installation_file, config::installation_to_yaml(sc.installation), "installation");
-  const std::string model = o.variant ? *o.variant : sc.installation.stations.front().filter.model;
+/// One `tadds run`: prepare the run directory and the truth, spawn the children, monitor them
+/// with the progress display, report the summary and the plots.
+class Run {
+ public:
+  explicit Run(const RunOptions& o) : o_(o), dir_(o.out_dir) {}
 
-  // Truth for the progress display and the summary (the children simulate the same flight).
-  std::cout << fmt::format("tadds run: scenario {} ({}), seed {}, {} SIMU, speed {}, domain {}, run directory {}\n",
-                           sc.source, sc.name, seed, sc.simu.size(), o.speed, o.dds.domain, dir.string());
-  sim::SimOptions sopt;
-  sopt.simu_truth = false;
-  sopt.imu_ideal = false;
-  const sim::SimResult truth = sim::simulate(sc, seed, sopt);
-  const double duration_s = truth.trajectory->duration_s();
-  std::map<std::uint32_t, std::size_t> station;
-  for (std::size_t i = 0; i < sc.simu.size(); ++i) station[sc.simu[i].sensor_id] = i;
-  for (const auto& [id, st] : station) {
-    io::CsvWriter w((dir / fmt::format("truth_{}.csv", id)).string(), {"t_s", "zeta_x_rad", "zeta_y_rad", "zeta_z_rad"},
-                    {fmt::format("tadds run: true mounting misalignment zeta_stat + zeta_flex of SIMU {}", id)});
-    for (double t = sc.simu[st].time_offset_s; t <= duration_s; t += 0.01) {
-      const auto s = truth.simu_truth_at(st, t);
-      const core::Vec3 z = s.zeta_stat_rad + s.zeta_flex_rad;
-      w.row({t, z.x(), z.y(), z.z()});
+  int operator()() {
+    prepare();
+    setup_security();
+    const auto qos = load_role_profiles(dopt_, "run");
+    part_ =
+        std::make_unique<dds::Participant>(qos, dopt_.profiles.participant, dopt_.domain, log_security_events("run"));
+    // Our own reader of the alignment states (progress, summary).
+    dds::Reader<tadds::AlignmentState> states(
+        *part_, dopt_.topics.alignment, dopt_.profiles.alignment_reader,
+        [this](const tadds::AlignmentState& m, const dds::fdds::SampleInfo&) { watch_.update(dds::from_msg(m)); });
+    ScopedStopSignals signals;
+    spawn();
+    const int rc = monitor();
+    if (rc != 0) return rc;
+    // Every child ended with 0: the final states are transient local; wait until every station's
+    // is here (the one at the end of the flight), not a fixed time.
+    const core::TimeNs end_ns = core::s_to_ns(duration_s_) - core::s_to_ns(0.02);
+    watch_.wait(
+        [&](const StateWatch::States& got) {
+          for (const auto& [id, st] : station_) {
+            const auto it = got.find(id);
+            if (it == got.end() || it->second.stamp_ns < end_ns) return false;
+          }
+          return true;
+        },
+        std::chrono::seconds(3));
+    return report();
+  }
+
+ private:
+  void prepare() {
+    speed_ = parse_speed(o_.speed);
+    if (speed_ == 0.0 && !o_.reliable) {
+      throw CLI::ValidationError("--speed", "'max' needs --reliable (best-effort IMU samples would be dropped)");
+    }
+    sc_ = load_scenario_choice(o_.scenario);
+    seed_ = seed_of(o_.scenario, sc_);
+    std::filesystem::create_directories(dir_);
+    // The states of an earlier run in this directory are outputs, not inputs of this one.
+    for (const auto& f : std::filesystem::directory_iterator(dir_)) {
+      const std::string n = f.path().filename().string();
+      if ((n.rfind("align_", 0) == 0 && f.path().extension() == ".csv") || n == "calibration.yaml")
+        std::filesystem::remove(f.path());
+    }
+    // The alignment participant knows what an integrator's would: the installation, as a file.
+    installation_file_ = (dir_ / "installation.yaml").string();
+    core::write_file_atomic(installation_file_, config::installation_to_yaml(sc_.installation), "installation");
+    model_ = o_.variant ? *o_.variant : sc_.installation.stations.front().filter.model;
+
+    // Truth for the progress display and the summary (the children simulate the same flight).
+    std::cout << fmt::format("tadds run: scenario {} ({}), seed {}, {} SIMU, speed {}, domain {}, run directory {}\n",
+                             sc_.source, sc_.name, seed_, sc_.simu.size(), o_.speed, o_.dds.domain, dir_.string());
+    sim::SimOptions sopt;
+    sopt.simu_truth = false;
+    sopt.imu_ideal = false;
+    truth_ = sim::simulate(sc_, seed_, sopt);
+    duration_s_ = truth_.trajectory->duration_s();
+    for (std::size_t i = 0; i < sc_.simu.size(); ++i) station_[sc_.simu[i].sensor_id] = i;
+    for (const auto& [id, st] : station_) {
+      io::CsvWriter w((dir_ / fmt::format("truth_{}.csv", id)).string(),
+                      {"t_s", "zeta_x_rad", "zeta_y_rad", "zeta_z_rad"},
+                      {fmt::format("tadds run: true mounting misalignment zeta_stat + zeta_flex of SIMU {}", id)});
+      for (double t = sc_.simu[st].time_offset_s; t <= duration_s_; t += 0.01) {
+        const auto s = truth_.simu_truth_at(st, t);
+        const core::Vec3 z = s.zeta_stat_rad + s.zeta_flex_rad;
+        w.row({t, z.x(), z.y(), z.z()});
+      }
     }
   }
 
-  // DDS-Security: the PKI (made here unless --security names one) and this process's identity.
-  DdsOptions dopt = o.dds;
-  const bool secure = o.secure || !dopt.security_dir.empty();
-  if (!dopt.identity.empty())
-    throw CLI::ValidationError("--identity", "tadds run gives each of its processes its own identity");
-  if (secure && !o.record_dir.empty())
-    throw CLI::ValidationError("--record", "not with --secure: the recorder has no identity of its own in the PKI");
-  if (secure && dopt.security_dir.empty()) {
-    dopt.security_dir = std::filesystem::absolute(dir / "security").string();
-    std::string stations;
-    for (const auto& [id, st] : station) stations += (stations.empty() ? "" : ",") + std::to_string(id);
-    const std::string log = (dir / "security-init.log").string();
-    const int rc =
-        run_security_init({dopt.security_dir, "--force", "--stations", stations, "--imu-topic", dopt.topics.imu,
-                           "--nav-topic", dopt.topics.nav, "--alignment-topic", dopt.topics.alignment},
-                          log);
-    if (rc != 0)
-      throw Error(fmt::format("tadds run: security-init.sh failed (exit {}); the end of {}:\n{}", rc, log,
-                              Supervisor::tail(log, 15)));
-    std::cout << fmt::format("tadds run: DDS-Security material for stations {} made in {}\n", stations,
-                             dopt.security_dir);
+  /// DDS-Security: the PKI (made here unless --security names one) and this process's identity.
+  void setup_security() {
+    dopt_ = o_.dds;
+    secure_ = o_.secure || !dopt_.security_dir.empty();
+    if (!dopt_.identity.empty())
+      throw CLI::ValidationError("--identity", "tadds run gives each of its processes its own identity");
+    if (secure_ && !o_.record_dir.empty())
+      throw CLI::ValidationError("--record", "not with --secure: the recorder has no identity of its own in the PKI");
+    if (secure_ && dopt_.security_dir.empty()) {
+      dopt_.security_dir = std::filesystem::absolute(dir_ / "security").string();
+      std::string stations;
+      for (const auto& [id, st] : station_) stations += (stations.empty() ? "" : ",") + std::to_string(id);
+      const std::string log = (dir_ / "security-init.log").string();
+      const int rc =
+          run_security_init({dopt_.security_dir, "--force", "--stations", stations, "--imu-topic", dopt_.topics.imu,
+                             "--nav-topic", dopt_.topics.nav, "--alignment-topic", dopt_.topics.alignment},
+                            log);
+      if (rc != 0)
+        throw Error(fmt::format("tadds run: security-init.sh failed (exit {}); the end of {}:\n{}", rc, log,
+                                Supervisor::tail(log, 15)));
+      std::cout << fmt::format("tadds run: DDS-Security material for stations {} made in {}\n", stations,
+                               dopt_.security_dir);
+    }
+    if (secure_) dopt_.identity = "monitor";
   }
-  if (secure) dopt.identity = "monitor";
 
-  // Our own reader of the alignment states (progress, summary).
-  const auto qos = load_role_profiles(dopt, "run");
-  dds::Participant part(qos, dopt.profiles.participant, dopt.domain, log_security_events("run"));
-  std::mutex mu;
-  std::map<std::uint32_t, pipeline::AlignmentEstimate> latest;
-  dds::Reader<tadds::AlignmentState> states(part, dopt.topics.alignment, dopt.profiles.alignment_reader,
-                                            [&](const tadds::AlignmentState& m, const dds::fdds::SampleInfo&) {
-                                              std::lock_guard<std::mutex> lk(mu);
-                                              latest[m.sensor_id()] = dds::from_msg(m);
-                                            });
-
-  const std::string exe = self_exe();
-  const std::string imu_w = o.reliable ? "tadds.imu.reliable.writer" : o.dds.profiles.imu_writer;
-  const std::string imu_r = o.reliable ? "tadds.imu.reliable.reader" : o.dds.profiles.imu_reader;
-  const std::string nav_w = o.reliable ? "tadds.nav.lossless.writer" : o.dds.profiles.nav_writer;
-  const std::string nav_r = o.reliable ? "tadds.nav.lossless.reader" : o.dds.profiles.nav_reader;
-  dopt.participant_given = true;  // the children use the profile resolved here
-  const auto common = dds_args(dopt);
-  const auto identity = [&](const std::string& name) {
-    return secure ? std::vector<std::string>{"--identity", name} : std::vector<std::string>{};
-  };
-  std::vector<std::string> align = {exe,
-                                    "align",
-                                    "--installation",
-                                    installation_file,
-                                    "--exit-when-done",
-                                    "--no-resume",
-                                    "--out-dir",
-                                    dir.string(),
-                                    "--mins-wait",
-                                    fmt::format("{}", mins_wait),
-                                    "--qos-imu-reader",
-                                    imu_r,
-                                    "--qos-nav-reader",
-                                    nav_r};
-  if (o.variant) align.insert(align.end(), {"--variant", *o.variant});
-  align.insert(align.end(), common.begin(), common.end());
-  const auto align_id = identity("align");
-  align.insert(align.end(), align_id.begin(), align_id.end());
-  // Secure participants authenticate first (a handshake per pair, ~1-3 s here): more lead time.
-  const double start_at =
-      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count() + (secure ? 8.0 : 3.0);
-  auto publisher = [&](const std::string& role, const std::string& writer_flag, const std::string& profile,
-                       const std::vector<std::string>& extra) {
-    // The publishers start when every reader of theirs is there: the aligner, and the recorder.
-    const std::string readers = o.record_dir.empty() ? "1" : "2";
-    std::vector<std::string> a = {exe, role, "--speed", o.speed, "--wait-readers", readers, writer_flag, profile};
-    // Secured, flat out too: a SIMU authenticated a second after the MINS would otherwise start
-    // when the MINS is already far ahead (beyond the aligner's MINS history).
-    if (speed > 0.0 || secure) a.insert(a.end(), {"--start-at", fmt::format("{:.6f}", start_at)});
-    a.insert(a.end(), common.begin(), common.end());
-    a.insert(a.end(), extra.begin(), extra.end());
-    const auto sa = scenario_args(o, true);
-    a.insert(a.end(), sa.begin(), sa.end());
-    return a;
-  };
-
-  ScopedStopSignals signals;
-  Supervisor sup;
-  const std::size_t i_align = sup.spawn("align", align, (dir / "align.log").string());
-  if (!o.record_dir.empty()) {
-    std::vector<std::string> rec = {
-        exe, "record", "--out", o.record_dir, "--exit-when-done", "--qos-imu-reader", imu_r, "--qos-nav-reader", nav_r};
-    rec.insert(rec.end(), common.begin(), common.end());
-    sup.spawn("record", rec, (dir / "record.log").string());
+  std::vector<std::string> identity(const std::string& name) const {
+    return secure_ ? std::vector<std::string>{"--identity", name} : std::vector<std::string>{};
   }
-  const std::size_t i_mins =
-      sup.spawn("mins", publisher("mins", "--qos-nav-writer", nav_w, identity("mins")), (dir / "mins.log").string());
-  // One simu process for every station; secured, one per station (each has its own identity).
-  std::vector<std::size_t> i_simu;
-  std::string simu_logs = "simu.log";
-  if (!secure) {
-    i_simu.push_back(sup.spawn("simu", publisher("simu", "--qos-imu-writer", imu_w, {}), (dir / "simu.log").string()));
-  } else {
-    simu_logs.clear();
-    for (const auto& [id, st] : station) {
-      const std::string name = fmt::format("simu-{}", id);
-      auto extra = identity(name);
-      extra.insert(extra.end(), {"--sensor-id", std::to_string(id)});
+
+  void spawn() {
+    const std::string exe = core::executable_path();
+    const std::string imu_w = o_.reliable ? "tadds.imu.reliable.writer" : o_.dds.profiles.imu_writer;
+    const std::string imu_r = o_.reliable ? "tadds.imu.reliable.reader" : o_.dds.profiles.imu_reader;
+    const std::string nav_w = o_.reliable ? "tadds.nav.lossless.writer" : o_.dds.profiles.nav_writer;
+    const std::string nav_r = o_.reliable ? "tadds.nav.lossless.reader" : o_.dds.profiles.nav_reader;
+    const double mins_wait =
+        o_.mins_wait_s > 0.0 ? o_.mins_wait_s : (speed_ == 0.0 ? 1e6 : std::max(1.0, speed_ / 2.0));
+    dopt_.participant_given = true;  // the children use the profile resolved here
+    const auto common = dds_args(dopt_);
+    std::vector<std::string> align = {exe,
+                                      "align",
+                                      "--installation",
+                                      installation_file_,
+                                      "--exit-when-done",
+                                      "--no-resume",
+                                      "--out-dir",
+                                      dir_.string(),
+                                      "--mins-wait",
+                                      fmt::format("{}", mins_wait),
+                                      "--qos-imu-reader",
+                                      imu_r,
+                                      "--qos-nav-reader",
+                                      nav_r};
+    if (o_.variant) align.insert(align.end(), {"--variant", *o_.variant});
+    align.insert(align.end(), common.begin(), common.end());
+    const auto align_id = identity("align");
+    align.insert(align.end(), align_id.begin(), align_id.end());
+    // Secure participants authenticate first (a handshake per pair, ~1-3 s here): more lead time.
+    const double start_at = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count() +
+                            (secure_ ? 8.0 : 3.0);
+    const auto publisher = [&](const std::string& role, const std::string& writer_flag, const std::string& profile,
+                               const std::vector<std::string>& extra) {
+      // The publishers start when every reader of theirs is there: the aligner, and the recorder.
+      const std::string readers = o_.record_dir.empty() ? "1" : "2";
+      std::vector<std::string> a = {exe, role, "--speed", o_.speed, "--wait-readers", readers, writer_flag, profile};
+      // Secured, flat out too: a SIMU authenticated a second after the MINS would otherwise start
+      // when the MINS is already far ahead (beyond the aligner's MINS history).
+      if (speed_ > 0.0 || secure_) a.insert(a.end(), {"--start-at", fmt::format("{:.6f}", start_at)});
+      a.insert(a.end(), common.begin(), common.end());
+      a.insert(a.end(), extra.begin(), extra.end());
+      if (!o_.scenario.path.empty()) a.insert(a.end(), {"--scenario", o_.scenario.path});
+      if (o_.scenario.seed) a.insert(a.end(), {"--seed", std::to_string(*o_.scenario.seed)});
+      return a;
+    };
+
+    const std::size_t i_align = sup_.spawn("align", align, (dir_ / "align.log").string());
+    if (!o_.record_dir.empty()) {
+      std::vector<std::string> rec = {exe,           "record",           "--out",
+                                      o_.record_dir, "--exit-when-done", "--qos-imu-reader",
+                                      imu_r,         "--qos-nav-reader", nav_r};
+      rec.insert(rec.end(), common.begin(), common.end());
+      sup_.spawn("record", rec, (dir_ / "record.log").string());
+    }
+    const std::size_t i_mins = sup_.spawn("mins", publisher("mins", "--qos-nav-writer", nav_w, identity("mins")),
+                                          (dir_ / "mins.log").string());
+    // One simu process for every station; secured, one per station (each has its own identity).
+    std::vector<std::size_t> i_simu;
+    if (!secure_) {
       i_simu.push_back(
-          sup.spawn(name, publisher("simu", "--qos-imu-writer", imu_w, extra), (dir / (name + ".log")).string()));
-      simu_logs += (simu_logs.empty() ? "" : ", ") + name + ".log";
+          sup_.spawn("simu", publisher("simu", "--qos-imu-writer", imu_w, {}), (dir_ / "simu.log").string()));
+      simu_logs_ = "simu.log";
+    } else {
+      for (const auto& [id, st] : station_) {
+        const std::string name = fmt::format("simu-{}", id);
+        auto extra = identity(name);
+        extra.insert(extra.end(), {"--sensor-id", std::to_string(id)});
+        i_simu.push_back(
+            sup_.spawn(name, publisher("simu", "--qos-imu-writer", imu_w, extra), (dir_ / (name + ".log")).string()));
+        simu_logs_ += (simu_logs_.empty() ? "" : ", ") + name + ".log";
+      }
     }
+    std::string started = fmt::format("started align (pid {}), mins (pid {}), simu (pid {})", sup_.child(i_align).pid,
+                                      sup_.child(i_mins).pid, sup_.child(i_simu.front()).pid);
+    for (std::size_t k = 1; k < i_simu.size(); ++k)
+      started += fmt::format(", {} (pid {})", sup_.child(i_simu[k]).name, sup_.child(i_simu[k]).pid);
+    std::cout << fmt::format("{}; logs in {}{}\n", started, dir_.string(),
+                             secure_ ? fmt::format(" (DDS-Security: identities of {})", dopt_.security_dir) : "");
   }
-  std::string started = fmt::format("started align (pid {}), mins (pid {}), simu (pid {})", sup.child(i_align).pid,
-                                    sup.child(i_mins).pid, sup.child(i_simu.front()).pid);
-  for (std::size_t k = 1; k < i_simu.size(); ++k)
-    started += fmt::format(", {} (pid {})", sup.child(i_simu[k]).name, sup.child(i_simu[k]).pid);
-  std::cout << fmt::format("{}; logs in {}{}\n", started, dir.string(),
-                           secure ? fmt::format(" (DDS-Security: identities of {})", dopt.security_dir) : "");
 
-  const auto t0 = std::chrono::steady_clock::now();
-  auto next = t0 + std::chrono::seconds(1);
-  std::string failure;
-  while (sup.any_running()) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    for (std::size_t i : sup.poll()) {
-      const auto& c = sup.child(i);
-      if (c.exit_code != 0) {
-        failure = fmt::format("{} exited with code {}; the end of {}:\n{}", c.name, c.exit_code, c.log_path,
-                              Supervisor::tail(c.log_path, 15));
+  /// Until every child has ended: progress once a second; 0, or 1 (a child failed, timeout), or 130.
+  int monitor() {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto next = t0 + std::chrono::seconds(1);
+    std::string failure;
+    while (sup_.any_running()) {
+      sup_.wait_any(std::chrono::milliseconds(50));
+      for (std::size_t i : sup_.poll()) {
+        const auto& c = sup_.child(i);
+        if (c.exit_code != 0) {
+          failure = fmt::format("{} exited with code {}; the end of {}:\n{}", c.name, c.exit_code, c.log_path,
+                                Supervisor::tail(c.log_path, 15));
+        }
+      }
+      if (!failure.empty() || stop_requested()) break;
+      const auto now = std::chrono::steady_clock::now();
+      if (now - t0 > std::chrono::duration<double>(o_.timeout_s)) {
+        failure = fmt::format("timeout: still running after {} s (--timeout)", o_.timeout_s);
+        break;
+      }
+      if (now >= next) {
+        next = now + std::chrono::seconds(1);
+        progress(std::chrono::duration<double>(now - t0).count());
       }
     }
-    if (!failure.empty() || stop_requested()) break;
-    const auto now = std::chrono::steady_clock::now();
-    if (now - t0 > std::chrono::duration<double>(o.timeout_s)) {
-      failure = fmt::format("timeout: still running after {} s (--timeout)", o.timeout_s);
-      break;
-    }
-    if (now >= next) {
-      next = now + std::chrono::seconds(1);
-      std::lock_guard<std::mutex> lk(mu);
-      std::string line = fmt::format("[{:5.1f} s]", std::chrono::duration<double>(now - t0).count());
-      if (latest.empty()) line += " waiting for alignment states";
-      for (const auto& [id, e] : latest) {
-        if (!station.count(id)) continue;
-        const auto tr = truth.simu_truth_at(station[id], core::ns_to_s(e.stamp_ns));
-        line += fmt::format("  SIMU {} t={:5.1f}/{:.0f} s zeta err {}′ 1σ {}′ {}", id, core::ns_to_s(e.stamp_ns),
-                            duration_s, arcmin3(tr.zeta_stat_rad + tr.zeta_flex_rad - e.zeta_rad),
-                            arcmin3(e.zeta_sigma_rad, "{:5.2f}"), health_text(e.health));
-      }
-      std::cout << line << std::endl;
-    }
-  }
-  if (stop_requested() || !failure.empty()) {
-    sup.stop_all(std::chrono::seconds(5));
+    if (!stop_requested() && failure.empty()) return 0;
+    sup_.stop_all(std::chrono::seconds(5));
     if (!failure.empty()) {
       std::cerr << "tadds run: FAILED: " << failure << "\n";
       return 1;
     }
-    std::cerr << "tadds run: stopped by signal; children stopped; partial results in " << dir.string() << "\n";
+    std::cerr << "tadds run: stopped by signal; children stopped; partial results in " << dir_.string() << "\n";
     return 130;
   }
-  // Every child ended with 0. Give our reader a moment for the final (transient-local) states.
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
 
-  std::cout << fmt::format("\nSummary after {:.1f} s of flight (scenario {}, model {}, seed {}):\n", duration_s,
-                           sc.name, model, seed);
-  std::cout << fmt::format("{:>6} {:>14} {:>26} {:>23} {:>22} {:>22}  {}\n", "SIMU", "name", "zeta err x y z [arcmin]",
-                           "zeta 1σ x y z [arcmin]", "gyro bias err [°/h]", "accel bias err [µg]", "health");
-  std::lock_guard<std::mutex> lk(mu);
-  bool all = true;
-  std::vector<std::string> ids;
-  for (const auto& [id, st] : station) {
-    auto it = latest.find(id);
-    if (it == latest.end()) {
-      std::cout << fmt::format("{:>6} {:>14}  no alignment state received\n", id, sc.simu[st].name);
-      all = false;
-      continue;
+  void progress(double wall_s) {
+    std::string line = fmt::format("[{:5.1f} s]", wall_s);
+    const auto latest = watch_.latest();
+    if (latest.empty()) line += " waiting for alignment states";
+    for (const auto& [id, e] : latest) {
+      if (!station_.count(id)) continue;
+      const auto tr = truth_.simu_truth_at(station_[id], core::ns_to_s(e.stamp_ns));
+      line += fmt::format("  SIMU {} t={:5.1f}/{:.0f} s zeta err {}′ 1σ {}′ {}", id, core::ns_to_s(e.stamp_ns),
+                          duration_s_, arcmin3(tr.zeta_stat_rad + tr.zeta_flex_rad - e.zeta_rad),
+                          arcmin3(e.zeta_sigma_rad, "{:5.2f}"), health_text(e.health));
     }
-    const auto& e = it->second;
-    ids.push_back(std::to_string(id));
-    const auto tr = truth.simu_truth_at(st, core::ns_to_s(e.stamp_ns));
-    const core::Vec3 dg = (truth.simu[st].gyro_bias_radps - e.gyro_bias_b_radps) / units::kDegPerHour_radps;
-    const core::Vec3 da = (truth.simu[st].accel_bias_mps2 - e.accel_bias_b_mps2) / units::kMicroG_mps2;
-    std::cout << fmt::format("{:>6} {:>14} {:>26} {:>23} {:>7.3f}{:>7.3f}{:>7.3f}    {:>6.0f}{:>6.0f}{:>6.0f}     {}\n",
-                             id, sc.simu[st].name, arcmin3(tr.zeta_stat_rad + tr.zeta_flex_rad - e.zeta_rad),
-                             arcmin3(e.zeta_sigma_rad, "{:6.2f}"), dg.x(), dg.y(), dg.z(), da.x(), da.y(), da.z(),
-                             health_text(e.health));
+    std::cout << line << std::endl;
   }
-  std::cout << fmt::format(
-      "States: {}/align_<id>.csv; calibration: calibration.yaml; truth: truth_<id>.csv; logs: align.log, mins.log, "
-      "{}\n",
-      dir.string(), simu_logs);
-  if (secure) {
-    const auto s = part.security_counters();
+
+  /// The summary table (errors against the simulator's truth) and the plots.
+  int report() {
+    std::cout << fmt::format("\nSummary after {:.1f} s of flight (scenario {}, model {}, seed {}):\n", duration_s_,
+                             sc_.name, model_, seed_);
+    std::cout << fmt::format("{:>6} {:>14} {:>26} {:>23} {:>22} {:>22}  {}\n", "SIMU", "name",
+                             "zeta err x y z [arcmin]", "zeta 1σ x y z [arcmin]", "gyro bias err [°/h]",
+                             "accel bias err [µg]", "health");
+    const auto latest = watch_.latest();
+    bool all = true;
+    std::vector<std::string> ids;
+    for (const auto& [id, st] : station_) {
+      auto it = latest.find(id);
+      if (it == latest.end()) {
+        std::cout << fmt::format("{:>6} {:>14}  no alignment state received\n", id, sc_.simu[st].name);
+        all = false;
+        continue;
+      }
+      const auto& e = it->second;
+      ids.push_back(std::to_string(id));
+      const auto tr = truth_.simu_truth_at(st, core::ns_to_s(e.stamp_ns));
+      const core::Vec3 dg = (truth_.simu[st].gyro_bias_radps - e.gyro_bias_b_radps) / units::kDegPerHour_radps;
+      const core::Vec3 da = (truth_.simu[st].accel_bias_mps2 - e.accel_bias_b_mps2) / units::kMicroG_mps2;
+      std::cout << fmt::format(
+          "{:>6} {:>14} {:>26} {:>23} {:>7.3f}{:>7.3f}{:>7.3f}    {:>6.0f}{:>6.0f}{:>6.0f}     {}\n", id,
+          sc_.simu[st].name, arcmin3(tr.zeta_stat_rad + tr.zeta_flex_rad - e.zeta_rad),
+          arcmin3(e.zeta_sigma_rad, "{:6.2f}"), dg.x(), dg.y(), dg.z(), da.x(), da.y(), da.z(), health_text(e.health));
+    }
     std::cout << fmt::format(
-        "DDS-Security: this process authenticated {} participants, refused {}, denied {} endpoints (the align "
-        "log has the aligner's own counts)\n",
-        s.authenticated, s.authentication_failures, s.access_denied);
+        "States: {}/align_<id>.csv; calibration: calibration.yaml; truth: truth_<id>.csv; logs: align.log, mins.log, "
+        "{}\n",
+        dir_.string(), simu_logs_);
+    if (secure_) {
+      const auto s = part_->security_counters();
+      std::cout << fmt::format(
+          "DDS-Security: this process authenticated {} participants, refused {}, denied {} endpoints (the align "
+          "log has the aligner's own counts)\n",
+          s.authenticated, s.authentication_failures, s.access_denied);
+    }
+    if (o_.plots && !ids.empty()) plot(ids);
+    return all ? 0 : 1;
   }
-  if (o.plots && !ids.empty()) {
-    const std::string script = (dir / "plot_run.py").string();
-    std::ofstream(script) << kPlotScript;
-    const std::string cmd = fmt::format("MPLBACKEND=Agg '{}' '{}' '{}' '{}' > /dev/null", o.python, script,
-                                        dir.string(), fmt::join(ids, ","));
+
+  void plot(const std::vector<std::string>& ids) const {
+    const std::string script = plot_script("plot_run.py");
+    const std::string cmd = fmt::format("MPLBACKEND=Agg '{}' '{}' '{}' '{}' > /dev/null", o_.python, script,
+                                        dir_.string(), fmt::join(ids, ","));
     const int rc = std::system(cmd.c_str());
     if (rc == 0) {
-      std::cout << fmt::format("Plots: {}/alignment_<id>.png\n", dir.string());
+      std::cout << fmt::format("Plots: {}/alignment_<id>.png\n", dir_.string());
     } else {
       std::cerr << fmt::format(
           "tadds run: plots not drawn ('{}' failed, exit {}); needs Python 3 with matplotlib (Debian: "
           "python3-matplotlib); redo with: python3 {} {} {}\n",
-          o.python, rc, script, dir.string(), fmt::join(ids, ","));
+          o_.python, rc, script, dir_.string(), fmt::join(ids, ","));
     }
   }
-  return all ? 0 : 1;
-}
+
+  const RunOptions& o_;
+  std::filesystem::path dir_;
+  double speed_ = 0.0;
+  sim::Scenario sc_;
+  std::uint64_t seed_ = 0;
+  std::string installation_file_, model_, simu_logs_;
+  sim::SimResult truth_;
+  double duration_s_ = 0.0;
+  std::map<std::uint32_t, std::size_t> station_;
+  DdsOptions dopt_;
+  bool secure_ = false;
+  std::unique_ptr<dds::Participant> part_;
+  StateWatch watch_;
+  Supervisor sup_;
+};
 
 }  // namespace
 
@@ -413,7 +416,7 @@ void register_run(CLI::App& app, Context& ctx) {
   add_profile_option(*sub, "--qos-imu-writer", o->dds.profiles.imu_writer, "ImuSample writer (the simu process)");
   add_profile_option(*sub, "--qos-imu-reader", o->dds.profiles.imu_reader, "ImuSample reader (the align process)");
   for (const char* f : {"--qos-imu-writer", "--qos-imu-reader"}) sub->get_option(f)->excludes(reliable);
-  sub->callback([o, &ctx] { ctx.exit_code = run_run(*o); });
+  sub->callback([o, &ctx] { ctx.exit_code = Run(*o)(); });
 }
 
 }  // namespace tadds::cli

@@ -28,11 +28,6 @@ void register_selftest(CLI::App& app, Context& ctx);
 /// `tadds security init|check` (DDS-Security material, docs/security.md).
 void register_security(CLI::App& app, Context& ctx);
 
-/// Registers a subcommand that is planned but not built yet: it shows in --help marked as such,
-/// accepts any arguments, and says so clearly when run (exit code 3).
-CLI::App* register_planned(CLI::App& app, Context& ctx, const std::string& name, const std::string& description,
-                           int issue);
-
 /// Exit code of a subcommand that is not implemented in this build.
 inline constexpr int kExitNotImplemented = 3;
 

@@ -10,22 +10,6 @@
 #include "tadds/core/error.hpp"
 #include "tadds/version.hpp"
 
-namespace tadds::cli {
-
-CLI::App* register_planned(CLI::App& app, Context& ctx, const std::string& name, const std::string& description,
-                           int issue) {
-  auto* sub = app.add_subcommand(name, description + " [not yet implemented]");
-  sub->allow_extras();
-  sub->callback([&ctx, name, issue] {
-    std::cerr << "tadds " << name << ": not implemented yet in tadds " << TADDS_VERSION_STRING << " (tracked in issue #"
-              << issue << ")\n";
-    ctx.exit_code = kExitNotImplemented;
-  });
-  return sub;
-}
-
-}  // namespace tadds::cli
-
 int main(int argc, char** argv) {
   using namespace tadds::cli;
   // Logs go to stderr: stdout carries data (echo, tables) that users pipe.

@@ -2,8 +2,10 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <poll.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -19,8 +21,17 @@ extern char** environ;
 
 namespace tadds::cli {
 
+namespace {
+/// A descriptor that becomes readable when the process exits (Linux pidfd), or -1.
+int pidfd_of(pid_t pid) {
+  return static_cast<int>(::syscall(SYS_pidfd_open, pid, 0));
+}
+}  // namespace
+
 Supervisor::~Supervisor() {
   stop_all(std::chrono::milliseconds(3000));
+  for (auto& c : children_)
+    if (c.pidfd >= 0) ::close(c.pidfd);
 }
 
 std::size_t Supervisor::spawn(const std::string& name, const std::vector<std::string>& argv,
@@ -41,7 +52,13 @@ std::size_t Supervisor::spawn(const std::string& name, const std::vector<std::st
   posix_spawn_file_actions_destroy(&fa);
   ::close(fd);
   if (rc != 0) throw Error(fmt::format("{}: cannot start {}: {}", name, argv.front(), std::strerror(rc)));
-  children_.push_back({name, pid, log_path, true, -1});
+  Child c;
+  c.name = name;
+  c.pid = pid;
+  c.log_path = log_path;
+  c.running = true;
+  c.pidfd = pidfd_of(pid);
+  children_.push_back(c);
   return children_.size() - 1;
 }
 
@@ -64,6 +81,34 @@ std::vector<std::size_t> Supervisor::poll() {
   return exited;
 }
 
+bool Supervisor::wait_exit(const std::vector<std::size_t>& which, std::chrono::milliseconds timeout) {
+  std::vector<pollfd> fds;
+  for (std::size_t i : which) {
+    const Child& c = children_.at(i);
+    if (c.running && c.pidfd >= 0) fds.push_back({c.pidfd, POLLIN, 0});
+  }
+  if (fds.empty()) return false;
+  int rc;
+  do {
+    rc = ::poll(fds.data(), fds.size(), static_cast<int>(timeout.count()));
+  } while (rc < 0 && errno == EINTR && timeout.count() == 0);
+  return rc > 0;
+}
+
+bool Supervisor::wait_any(std::chrono::milliseconds timeout) {
+  std::vector<std::size_t> all;
+  bool without_pidfd = false;
+  for (std::size_t i = 0; i < children_.size(); ++i) {
+    all.push_back(i);
+    without_pidfd = without_pidfd || (children_[i].running && children_[i].pidfd < 0);
+  }
+  if (without_pidfd) {  // a kernel without pidfds: wait the time, poll() sees the exit
+    std::this_thread::sleep_for(timeout);
+    return false;
+  }
+  return wait_exit(all, timeout);
+}
+
 bool Supervisor::wait(std::size_t i, std::chrono::milliseconds timeout) {
   auto& c = children_.at(i);
   const auto deadline = std::chrono::steady_clock::now() + timeout;
@@ -73,8 +118,11 @@ bool Supervisor::wait(std::size_t i, std::chrono::milliseconds timeout) {
       reap(c, status);
       break;
     }
-    if (std::chrono::steady_clock::now() >= deadline) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) return false;
+    if (c.pidfd < 0) return false;  // no pidfd (old kernel): cannot wait here
+    wait_exit({i}, left);
   }
   return true;
 }

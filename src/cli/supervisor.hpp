@@ -19,6 +19,7 @@ class Supervisor {
     std::string log_path;
     bool running = false;
     int exit_code = -1;  ///< valid once !running: exit status, or 128 + signal
+    int pidfd = -1;      ///< readable once the child exits (waits are on it, not on sleeps)
   };
 
   Supervisor() = default;
@@ -34,6 +35,9 @@ class Supervisor {
   std::vector<std::size_t> poll();
   /// Waits for child `i` up to `timeout`; true if it exited.
   bool wait(std::size_t i, std::chrono::milliseconds timeout);
+  /// Waits up to `timeout` until a running child exits (poll() then reaps it); true if one did.
+  /// Returns early on a signal (so a Ctrl-C is seen at once).
+  bool wait_any(std::chrono::milliseconds timeout);
   /// SIGTERM to child `i` (if running).
   void terminate(std::size_t i);
   /// SIGTERM to every running child, SIGKILL to those still running after `grace`.
@@ -48,6 +52,7 @@ class Supervisor {
 
  private:
   void reap(Child& c, int status);
+  bool wait_exit(const std::vector<std::size_t>& which, std::chrono::milliseconds timeout);
   std::vector<Child> children_;
 };
 

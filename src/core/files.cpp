@@ -6,11 +6,34 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <string>
 
 #include "tadds/core/error.hpp"
 
 namespace tadds::core {
+
+std::string executable_path() {
+  std::error_code ec;
+  const std::filesystem::path p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) throw Error("cannot find this process's executable (/proc/self/exe): " + ec.message());
+  return p.string();
+}
+
+std::string find_data_file(const std::vector<std::string>& candidates, const std::string& installed_relative,
+                           const std::string& what) {
+  std::vector<std::string> all = candidates;
+  try {
+    all.push_back((std::filesystem::path(executable_path()).parent_path().parent_path() / installed_relative).string());
+  } catch (const Error&) {
+  }
+  std::error_code ec;
+  for (const std::string& c : all)
+    if (!c.empty() && std::filesystem::is_regular_file(c, ec)) return c;
+  std::string list;
+  for (const std::string& c : all) list += (list.empty() ? "" : ", ") + c;
+  throw Error("no " + what + ": none of " + list + " exists");
+}
 
 void write_file_atomic(const std::string& path, const std::string& content, const std::string& what) {
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());

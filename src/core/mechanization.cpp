@@ -94,8 +94,10 @@ NavState mechanize_step(const NavState& prev, const ImuIncrement& imu_prev, cons
   const Vec3 Cdv_b = C * dv_b;
   const Vec3 Cdv = C * dv;
 
-  auto dv_f_of = [&](const Vec3& zeta) {
-    return Vec3(Cdv_b - 0.5 * zeta.cross(Cdv) - zeta.cross(rot_n) / 3.0 + zeta.cross(zeta.cross(Cdv)) / 6.0);
+  // theta_in: rotation vector of the n frame over the interval (ω_in T).
+  auto dv_f_of = [&](const Vec3& theta_in) {
+    return Vec3(Cdv_b - 0.5 * theta_in.cross(Cdv) - theta_in.cross(rot_n) / 3.0 +
+                theta_in.cross(theta_in.cross(Cdv)) / 6.0);
   };
 
   // Predictor: earth quantities at t_{k-1}.
@@ -127,10 +129,10 @@ NavState mechanize_step(const NavState& prev, const ImuIncrement& imu_prev, cons
 
   // Attitude: rotation of n over the interval at the final mid point, body rotation with coning.
   const EarthAt ea = earth_at(lat_mid, h_mid, v_mid);
-  const Vec3 zeta = (ea.w_ie + ea.w_en) * T;
+  const Vec3 theta_in = (ea.w_ie + ea.w_en) * T;
   Vec3 phi_b = dth;
   if (opt.coning) phi_b += dth_p.cross(dth) / 12.0;
-  cur.q_bn = (rotvec_to_quat(-zeta) * prev.q_bn * rotvec_to_quat(phi_b)).normalized();
+  cur.q_bn = (rotvec_to_quat(-theta_in) * prev.q_bn * rotvec_to_quat(phi_b)).normalized();
   return cur;
 }
 

@@ -10,12 +10,16 @@
 #include <set>
 
 #include "tadds/core/error.hpp"
+#include "tadds/core/files.hpp"
 
 #ifndef TADDS_SOURCE_QOS_FILE
 #error "TADDS_SOURCE_QOS_FILE must be defined by the build"
 #endif
 #ifndef TADDS_INSTALL_QOS_FILE
 #error "TADDS_INSTALL_QOS_FILE must be defined by the build"
+#endif
+#ifndef TADDS_INSTALL_QOS_RELATIVE
+#error "TADDS_INSTALL_QOS_RELATIVE must be defined by the build"
 #endif
 
 namespace tadds::dds {
@@ -36,13 +40,15 @@ const char* to_string(ProfileKind kind) {
   return "?";
 }
 
+std::string QosProfiles::installed_file(const std::string& name, const std::string& source_path) {
+  // The source tree's, else <exe>/../share/tadds/qos (relocatable), else the configured prefix.
+  const std::string installed_dir = fs::path(TADDS_INSTALL_QOS_RELATIVE).parent_path().string();
+  return core::find_data_file({source_path, (fs::path(TADDS_INSTALL_QOS_FILE).parent_path() / name).string()},
+                              installed_dir + "/" + name, "QoS profiles file " + name + " (give one with --qos-file)");
+}
+
 std::string QosProfiles::default_file() {
-  for (const char* candidate : {TADDS_SOURCE_QOS_FILE, TADDS_INSTALL_QOS_FILE}) {
-    std::error_code ec;
-    if (fs::is_regular_file(candidate, ec)) return candidate;
-  }
-  throw Error(fmt::format("no QoS profiles file: neither {} nor {} exists (give one with --qos-file)",
-                          TADDS_SOURCE_QOS_FILE, TADDS_INSTALL_QOS_FILE));
+  return installed_file("tadds_qos.xml", TADDS_SOURCE_QOS_FILE);
 }
 
 std::string QosProfiles::resolve_path(const std::string& explicit_path) {
@@ -86,11 +92,7 @@ std::map<ProfileKind, std::vector<std::string>> index_profiles(const std::string
 
 }  // namespace
 
-QosProfiles QosProfiles::load(const std::string& explicit_path) {
-  QosProfiles q;
-  q.path_ = resolve_path(explicit_path);
-  q.names_ = index_profiles(q.path_);  // checks existence and well-formedness first
-
+void QosProfiles::load_into_fast_dds(const std::string& path) {
   std::lock_guard<std::mutex> lock(g_mutex);
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   if (!g_factory_profiles_loaded) {
@@ -104,16 +106,38 @@ QosProfiles QosProfiles::load(const std::string& explicit_path) {
     }
   }
   std::error_code ec;
-  const std::string canon = fs::weakly_canonical(q.path_, ec).string();
+  const std::string canon = fs::weakly_canonical(path, ec).string();
   if (g_loaded.count(canon) == 0) {
-    if (factory->load_XML_profiles_file(q.path_) != ReturnCode_t::RETCODE_OK)
+    if (factory->load_XML_profiles_file(path) != ReturnCode_t::RETCODE_OK)
       throw Error(
           fmt::format("{}: Fast DDS rejected the QoS profiles file (its log above names the "
                       "element at fault)",
-                      q.path_));
+                      path));
     g_loaded.insert(canon);
   }
+}
+
+QosProfiles QosProfiles::load(const std::string& explicit_path) {
+  QosProfiles q;
+  q.paths_ = {resolve_path(explicit_path)};
+  q.names_ = index_profiles(q.paths_.front());  // checks existence and well-formedness first
+  load_into_fast_dds(q.paths_.front());
   return q;
+}
+
+QosProfiles QosProfiles::with(const std::string& extra_path) const {
+  QosProfiles q = *this;
+  for (const std::string& p : paths_)
+    if (p == extra_path) return q;
+  const auto more = index_profiles(extra_path);
+  load_into_fast_dds(extra_path);
+  q.paths_.push_back(extra_path);
+  for (const auto& [kind, names] : more) q.names_[kind].insert(q.names_[kind].end(), names.begin(), names.end());
+  return q;
+}
+
+std::string QosProfiles::files_text() const {
+  return paths_.size() == 1 ? paths_.front() : fmt::format("{}", fmt::join(paths_, " + "));
 }
 
 bool QosProfiles::has(ProfileKind kind, const std::string& name) const {
@@ -132,7 +156,7 @@ std::vector<std::string> QosProfiles::names(ProfileKind kind) const {
 void QosProfiles::require(ProfileKind kind, const std::string& name) const {
   if (has(kind, name)) return;
   const auto known = names(kind);
-  throw Error(fmt::format("{}: no {} profile named '{}' (the file has: {})", path_, to_string(kind), name,
+  throw Error(fmt::format("{}: no {} profile named '{}' (the file has: {})", files_text(), to_string(kind), name,
                           known.empty() ? std::string("none") : fmt::format("{}", fmt::join(known, ", "))));
 }
 
@@ -141,7 +165,7 @@ fdds::DomainParticipantQos QosProfiles::participant_qos(const std::string& name)
   fdds::DomainParticipantQos qos;
   if (fdds::DomainParticipantFactory::get_instance()->get_participant_qos_from_profile(name, qos) !=
       ReturnCode_t::RETCODE_OK)
-    throw Error(fmt::format("{}: Fast DDS has no participant profile '{}' loaded", path_, name));
+    throw Error(fmt::format("{}: Fast DDS has no participant profile '{}' loaded", files_text(), name));
   if (security_ && security_enabled(qos)) add_security_files(qos, *security_, name);
   return qos;
 }

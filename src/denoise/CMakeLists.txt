@@ -1,8 +1,5 @@
-# denoise module of tadds_core: add sources with target_sources(tadds_core PRIVATE ...).
-target_sources(tadds_core PRIVATE
-  daubechies.cpp
-  dwt.cpp
-  cascade.cpp
-  imu_checks.cpp
-  shrink_stream.cpp
-  streaming.cpp)
+# denoise/: Daubechies banks, DWT, the cascade, the streaming denoiser.
+tadds_module(denoise
+  SOURCES daubechies.cpp dwt.cpp cascade.cpp imu_checks.cpp shrink_stream.cpp streaming.cpp
+  DEPS base
+  PRIVATE_LIBS fmt::fmt)

@@ -1,6 +1,5 @@
-# filter module of tadds_core: state layouts, process model, measurements, error-state filter.
-target_sources(tadds_core PRIVATE
-  config.cpp
-  ekf.cpp
-  layout.cpp
-  stats.cpp)
+# filter/: state layouts, process model, measurements, the error-state filter.
+tadds_module(filter
+  SOURCES config.cpp ekf.cpp layout.cpp stats.cpp
+  DEPS base
+  PRIVATE_LIBS fmt::fmt)

@@ -14,10 +14,6 @@ const std::vector<std::string>& imu_csv_columns() {
   return cols;
 }
 
-core::TimeNs seconds_to_ns(double t_s) {
-  return static_cast<core::TimeNs>(std::llround(t_s * 1e9));
-}
-
 ImuCsvReader::ImuCsvReader(const std::string& path) : csv_(path) {
   c_t_ = csv_.index("t_s");
   c_dt_ = csv_.index("dt_s");
@@ -33,7 +29,7 @@ ImuCsvReader::ImuCsvReader(const std::string& path) : csv_(path) {
 std::optional<core::ImuIncrement> ImuCsvReader::next() {
   if (!csv_.next()) return std::nullopt;
   core::ImuIncrement s;
-  s.stamp_ns = seconds_to_ns(csv_.get(c_t_));
+  s.stamp_ns = core::s_to_ns(csv_.get(c_t_));
   s.dt_s = csv_.get(c_dt_);
   if (!(s.dt_s > 0.0)) throw Error(fmt::format("{}: dt_s must be > 0", csv_.where(c_dt_)));
   if (last_t_ns_ && s.stamp_ns <= *last_t_ns_)

@@ -56,7 +56,7 @@ NavCsvReader::NavCsvReader(const std::string& path) : csv_(path) {
 std::optional<core::NavSample> NavCsvReader::next() {
   if (!csv_.next()) return std::nullopt;
   core::NavSample s;
-  s.stamp_ns = seconds_to_ns(csv_.get(c_t_));
+  s.stamp_ns = core::s_to_ns(csv_.get(c_t_));
   if (last_t_ns_ && s.stamp_ns <= *last_t_ns_)
     throw Error(fmt::format("{}: time stamp does not increase (previous row t_s = {})", csv_.where(c_t_),
                             core::ns_to_s(*last_t_ns_)));

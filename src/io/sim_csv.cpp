@@ -102,7 +102,7 @@ std::vector<sim::SimuTruthSample> read_simu_truth_csv(const std::string& path) {
       return q.normalized();
     };
     sim::SimuTruthSample s;
-    s.stamp_ns = seconds_to_ns(get());
+    s.stamp_ns = core::s_to_ns(get());
     if (last && s.stamp_ns <= *last) throw Error(fmt::format("{}: time stamp does not increase", r.where(idx[0])));
     last = s.stamp_ns;
     s.lat_rad = get();

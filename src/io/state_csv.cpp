@@ -110,7 +110,7 @@ std::optional<pipeline::AlignmentEstimate> StateCsvReader::next() {
   std::size_t k = 0;
   const auto get = [&]() { return csv_.get(cols_[k++]); };
   const auto get_u = [&]() { return csv_.get_uint(cols_[k++]); };
-  e.stamp_ns = seconds_to_ns(get());
+  e.stamp_ns = core::s_to_ns(get());
   e.seq = get_u();
   for (core::Quat* q : {&e.q_bn, &e.q_ab}) {
     const double w = get(), x = get(), y = get(), z = get();

@@ -3,21 +3,14 @@
 # Internal (not installed): the CLI and the tests link it.
 find_package(Threads REQUIRED)
 
-set(plot_script ${PROJECT_SOURCE_DIR}/scripts/plot_latency.py)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${plot_script})
-file(READ ${plot_script} TADDS_PLOT_SCRIPT)
-configure_file(plot_script.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/plot_script.hpp @ONLY)
+tadds_module(latency NO_INSTALL
+  SOURCES stats.cpp store.cpp driver.cpp udp.cpp report.cpp plot.cpp environment.cpp process.cpp
+  DEPS base
+  PUBLIC_LIBS nlohmann_json::nlohmann_json Threads::Threads
+  PRIVATE_LIBS fmt::fmt)
+# The plot script is run where it is (source tree, or installed in share/tadds/scripts).
+target_compile_definitions(tadds_latency PRIVATE TADDS_SOURCE_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 
-add_library(tadds_latency STATIC
-  stats.cpp
-  store.cpp
-  driver.cpp
-  udp.cpp
-  report.cpp
-  plot.cpp
-  environment.cpp
-  process.cpp)
-target_include_directories(tadds_latency PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(tadds_latency
-  PUBLIC tadds_core nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE fmt::fmt tadds_warnings)
+if(TADDS_WITH_DDS)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/src/latency_dds ${PROJECT_BINARY_DIR}/src/latency_dds)
+endif()

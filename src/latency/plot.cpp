@@ -5,19 +5,25 @@
 #include <filesystem>
 #include <fstream>
 
-#include "plot_script.hpp"
+#include "tadds/core/error.hpp"
+#include "tadds/core/files.hpp"
 #include "tadds/latency/plot.hpp"
+
+#ifndef TADDS_SOURCE_SCRIPTS_DIR
+#error "TADDS_SOURCE_SCRIPTS_DIR must be defined by the build"
+#endif
 
 namespace tadds::latency {
 
 std::string write_plot(const std::string& dir, const std::string& python) {
   namespace fs = std::filesystem;
   const fs::path d(dir);
-  const fs::path script = d / "plot_latency.py";
-  {
-    std::ofstream out(script, std::ios::trunc);
-    out << kPlotScript;
-    if (!out) return fmt::format("plot: cannot write {}", script.string());
+  fs::path script;
+  try {
+    script = core::find_data_file({std::string(TADDS_SOURCE_SCRIPTS_DIR) + "/plot_latency.py"},
+                                  "share/tadds/scripts/plot_latency.py", "plot script plot_latency.py");
+  } catch (const Error& e) {
+    return std::string("plot: ") + e.what();
   }
   if (::access(python.c_str(), X_OK) != 0)
     return fmt::format(

@@ -31,13 +31,6 @@ std::string describe_status(int status) {
 
 }  // namespace
 
-std::string self_executable() {
-  char buf[PATH_MAX] = {};
-  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof(buf) - 1);
-  if (n <= 0) throw Error(fmt::format("cannot read /proc/self/exe: {}", std::strerror(errno)));
-  return std::string(buf, static_cast<std::size_t>(n));
-}
-
 ChildProcess::ChildProcess(std::vector<std::string> argv, std::chrono::milliseconds ready_timeout) {
   if (argv.empty()) throw Error("ChildProcess: empty command");
   argv.emplace_back("--ready-fd");

@@ -24,8 +24,7 @@ using core::TimeNs;
 using core::Vec3;
 
 constexpr TimeNs kNever = std::numeric_limits<TimeNs>::max();
-/// IMU status bits that make a sample unusable (idl/ImuSample.idl: saturations, sensor fault).
-constexpr std::uint32_t kImuErrorBits = 1u | 2u | 4u;
+using core::kImuErrorBits;
 constexpr std::uint32_t kNavNeededForVelocity =
     core::kNavValidPosition | core::kNavValidVelocity | core::kNavValidAttitude | core::kNavValidRate;
 constexpr std::uint32_t kNavNeededForInit = kNavNeededForVelocity;
@@ -39,9 +38,7 @@ inline TimeNs next_multiple_after(TimeNs t, TimeNs p) {
   if (k * p > t) --k;
   return (k + 1) * p;
 }
-inline TimeNs s_to_ns(double s) {
-  return static_cast<TimeNs>(std::llround(s * 1e9));
-}
+using core::s_to_ns;
 
 /// Moves a position by a small NED offset.
 inline void offset_position(double& lat, double& lon, double& h, const Vec3& d_ned) {

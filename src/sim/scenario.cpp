@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <set>
 
-#include "../config/installation_yaml.hpp"
+#include "installation_yaml.hpp"
 #include "tadds/core/error.hpp"
 #include "tadds/core/rotations.hpp"
 #include "tadds/core/units.hpp"

@@ -1,3 +1,4 @@
-# study module of tadds_core: the Monte Carlo study.
-target_sources(tadds_core PRIVATE
-  montecarlo.cpp)
+# study/: the Monte Carlo study.
+tadds_module(study
+  SOURCES montecarlo.cpp
+  DEPS base config filter pipeline sim)

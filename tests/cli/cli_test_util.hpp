@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "tadds/io/csv.hpp"
+#include "test_util.hpp"
 
 namespace tadds::test {
 

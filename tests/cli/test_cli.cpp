@@ -1,5 +1,5 @@
-// The tadds command line as a user meets it: help lists every subcommand, planned ones say so,
-// bad arguments get a clear error, and (with DDS) the MINS role's samples reach `tadds echo`.
+// The tadds command line as a user meets it: help lists every subcommand, bad arguments get a
+// clear error, and (with DDS) the MINS role's samples reach `tadds echo`.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -9,6 +9,8 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+
+#include "test_util.hpp"
 
 namespace {
 
@@ -52,26 +54,6 @@ TEST(Cli, EverySubcommandHasHelp) {
   }
 }
 
-TEST(Cli, PlannedSubcommandsSaySoAndFail) {
-  const auto help = run("--help");
-  // Every subcommand marked as not built in --help must say so when run, with a non-zero exit.
-  std::size_t pos = 0;
-  int planned = 0;
-  while ((pos = help.out.find("[not yet implemented]", pos)) != std::string::npos) {
-    const std::size_t line_start = help.out.rfind('\n', pos) + 1;
-    std::string name = help.out.substr(line_start, pos - line_start);
-    name = name.substr(name.find_first_not_of(' '));
-    name = name.substr(0, name.find(' '));
-    const auto r = run(name + " --anything");
-    EXPECT_EQ(r.status, 3) << name << "\n" << r.out;
-    EXPECT_NE(r.out.find("not implemented yet"), std::string::npos) << name << "\n" << r.out;
-    EXPECT_NE(r.out.find("issue #"), std::string::npos) << name << "\n" << r.out;
-    ++planned;
-    ++pos;
-  }
-  SUCCEED() << planned << " planned subcommands checked";
-}
-
 TEST(Cli, UnknownSubcommandAndBadOptionFail) {
   auto r = run("frobnicate");
   EXPECT_NE(r.status, 0);
@@ -89,7 +71,7 @@ TEST(Cli, MinsReplayReachesEcho) {
     f << "t_s,lat_rad,lon_rad,h_m,vn_mps,ve_mps,vd_mps,roll_rad,pitch_rad,yaw_rad\n";
     for (int i = 0; i < 20; ++i) f << i * 0.01 << ",0.7,0.1,1000,200,0,0,0,0," << 0.01 * i << "\n";
   }
-  const std::string domain = std::to_string(100 + ::getpid() % 100);
+  const std::string domain = std::to_string(tadds::test::test_domain_id());
   const std::string topic = "tadds/nav/cli_test_" + std::to_string(::getpid());
   const std::string echo_out = tmp_path("echo.txt");
   // echo in the background, the MINS role waits for it, then publishes all 20 (lossless profiles).
@@ -115,7 +97,7 @@ TEST(Cli, BadReplayFileIsNamedWithLine) {
   const std::string nav = tmp_path("bad_nav.csv");
   std::ofstream(nav) << "t_s,lat_rad,lon_rad,h_m,vn_mps,ve_mps,vd_mps,roll_rad,pitch_rad,yaw_rad\n"
                      << "0,0.7,0.1,1000,200,0,0,0,0,0\n0.01,0.7,0.1,1000,x,0,0,0,0,0\n";
-  const auto r = run("mins --replay " + nav + " --speed max --domain " + std::to_string(100 + ::getpid() % 100));
+  const auto r = run("mins --replay " + nav + " --speed max --domain " + std::to_string(tadds::test::test_domain_id()));
   EXPECT_EQ(r.status, 1) << r.out;
   EXPECT_NE(r.out.find(nav + ":3: column 'vn_mps'"), std::string::npos) << r.out;
 }

@@ -35,8 +35,8 @@ Cmd run(const std::string& args) {
 
 std::string dds_args() {
   const std::string tag = std::to_string(getpid());
-  return " --domain " + std::to_string(100 + getpid() % 100) + " --imu-topic e2e/imu_" + tag + " --nav-topic e2e/nav_" +
-         tag + " --alignment-topic e2e/alignment_" + tag;
+  return " --domain " + std::to_string(tadds::test::test_domain_id()) + " --imu-topic e2e/imu_" + tag +
+         " --nav-topic e2e/nav_" + tag + " --alignment-topic e2e/alignment_" + tag;
 }
 
 bool alive(pid_t pid) {

@@ -1,5 +1,5 @@
 // Accuracy of the strapdown mechanization on exact increments of closed-form motions
-// (issue #3 "Tests that must hold"): stationary 1 h at 45°, classic coning, classic sculling.
+// (the accuracy the simulator and the filter rely on): stationary 1 h at 45°, classic coning, classic sculling.
 // The C-manoeuvre case runs on the simulator's trajectory (tests/sim).
 #include <gtest/gtest.h>
 

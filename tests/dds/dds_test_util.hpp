@@ -1,16 +1,14 @@
 #pragma once
-// DDS test isolation: a domain id derived from the process id and topic names unique per test,
-// so parallel ctest runs never cross.
+// DDS test isolation: a domain id this process holds alone (test_util.hpp) and topic names unique
+// per test, so parallel ctest runs never cross.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <string>
 
-namespace tadds::test {
+#include "test_util.hpp"
 
-inline int test_domain_id() {
-  return 100 + static_cast<int>(::getpid() % 100);
-}
+namespace tadds::test {
 
 inline std::string unique_topic(const std::string& base) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();

@@ -27,18 +27,9 @@ using namespace std::chrono_literals;
 
 namespace {
 
-core::TimeNs s_to_ns(double t_s) {
-  return static_cast<core::TimeNs>(std::llround(t_s * 1e9));
-}
+using core::s_to_ns;
 
-bool wait_until(const std::function<bool()>& pred, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (!pred()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    std::this_thread::sleep_for(5ms);
-  }
-  return true;
-}
+using test::wait_until;
 
 /// Scenario with `n` SIMU stations of clearly different mountings and lever arms.
 sim::Scenario scenario_with(std::size_t n) {
@@ -113,7 +104,13 @@ struct Publishers {
   std::map<std::uint32_t, std::unique_ptr<dds::SimuPublisher>> simu;
 };
 
+/// What publish() wrote.
+struct Sent {
+  std::uint64_t imu = 0, nav = 0;
+};
+
 struct PublishPlan {
+  Sent* sent = nullptr;             ///< counts what was written, when set
   double from_s = 0.0, to_s = 1e9;  ///< only samples stamped in [from, to)
   std::function<bool(const core::NavSample&)> skip_nav;
   std::function<bool(std::uint32_t, const core::ImuIncrement&)> skip_imu;
@@ -158,11 +155,13 @@ void publish(Publishers& pub, const sim::SimResult& r, const PublishPlan& plan) 
       const auto& n = r.mins[e.k];
       if (plan.skip_nav && plan.skip_nav(n)) continue;
       ASSERT_TRUE(pub.mins.publish(n));
+      if (plan.sent) ++plan.sent->nav;
     } else {
       const std::uint32_t id = r.simu[e.station].sensor_id;
       const auto& m = r.simu[e.station].imu[e.k];
       if (plan.skip_imu && plan.skip_imu(id, m)) continue;
       ASSERT_TRUE(pub.simu[id]->publish(m));
+      if (plan.sent) ++plan.sent->imu;
     }
   }
 }
@@ -234,6 +233,16 @@ void wait_all_taken(dds::AlignmentNode& n, std::uint64_t imu, std::uint64_t nav)
       },
       30s))
       << "taken imu " << n.counters().imu_received << "/" << imu << ", nav " << n.counters().nav_received << "/" << nav;
+}
+
+/// Waits until the node has taken `imu_fraction` of the IMU samples sent (best effort may lose a
+/// few on a loaded machine), then until its queues are empty: samples still in flight are waited
+/// for, not slept past.
+void wait_delivered(dds::AlignmentNode& n, const Sent& s, double imu_fraction) {
+  const auto want = static_cast<std::uint64_t>(imu_fraction * static_cast<double>(s.imu));
+  ASSERT_TRUE(wait_until([&] { return n.counters().imu_received >= want; }, 30s))
+      << "taken imu " << n.counters().imu_received << " of " << s.imu << " sent";
+  ASSERT_TRUE(n.wait_idle(10s));
 }
 
 }  // namespace
@@ -323,11 +332,12 @@ TEST(AlignmentNode, TwelveSimusEveryKeyedInstanceIsServedAndPublished) {
   Publishers pub(t, w(kNavLossless), "tadds.imu.writer", ids);
   for (auto& [id, p] : pub.simu) ASSERT_TRUE(p->writer().wait_for_readers(1, 10s));
   ASSERT_TRUE(pub.mins.writer().wait_for_readers(1, 10s));
+  Sent sent;
   PublishPlan plan;
+  plan.sent = &sent;
   plan.speed = 20.0;
   publish(pub, r, plan);
-  std::this_thread::sleep_for(200ms);
-  ASSERT_TRUE(node.node->wait_idle(10s));
+  wait_delivered(*node.node, sent, 0.99);
   node.node->finish();
   EXPECT_EQ(node.node->sensors().size(), 12u);
   EXPECT_EQ(node.node->counters().write_failures, 0u);
@@ -417,12 +427,13 @@ TEST(AlignmentNode, LateJoinerGetsTheLatestNavigationAndAligns) {
   ASSERT_TRUE(wait_until([&] { return node.node->counters().nav_received >= 1; }, 10s));
   EXPECT_EQ(node.node->counters().nav_received, 1u);
   ASSERT_TRUE(pub.simu[1]->writer().wait_for_readers(1, 10s));
+  Sent sent;
   PublishPlan rest;
+  rest.sent = &sent;
   rest.from_s = 10.0;
   rest.speed = 50.0;  // keep-last-1 navigation: pace it so the reader keeps up
   publish(pub, run.r, rest);
-  std::this_thread::sleep_for(200ms);
-  ASSERT_TRUE(node.node->wait_idle(10s));
+  wait_delivered(*node.node, sent, 1.0);  // reliable IMU
   node.node->finish();
   const auto e = node.node->latest(1);
   ASSERT_TRUE(e.has_value());
@@ -474,7 +485,9 @@ TEST(AlignmentNode, BestEffortWithDroppedSamplesConvergesAndReportsGaps) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::size_t dropped = 0;
+  Sent sent;
   PublishPlan plan;
+  plan.sent = &sent;
   plan.speed = 50.0;
   plan.skip_imu = [&](std::uint32_t, const core::ImuIncrement& m) {
     // Once, the link stalls for 60 ms of wall time (stamps continue): the 15 ms deadline is missed.
@@ -484,8 +497,7 @@ TEST(AlignmentNode, BestEffortWithDroppedSamplesConvergesAndReportsGaps) {
     return d;
   };
   publish(pub, run.r, plan);
-  std::this_thread::sleep_for(300ms);
-  ASSERT_TRUE(node.node->wait_idle(10s));
+  wait_delivered(*node.node, sent, 0.99);
   node.node->finish();
   const auto e = node.node->latest(1);
   ASSERT_TRUE(e.has_value());
@@ -516,15 +528,16 @@ TEST(AlignmentNode, DefaultImuProfileDeadlineIsKeptByTheNode) {
   Publishers pub(t, w(kNavLossless), n.imu_writer, {1});
   ASSERT_TRUE(pub.mins.writer().wait_for_readers(1, 10s));
   ASSERT_TRUE(pub.simu[1]->writer().wait_for_readers(1, 10s));
+  Sent sent;
   PublishPlan plan;
+  plan.sent = &sent;
   plan.speed = 50.0;  // 0.1 ms of wall time between SIMU samples; the deadline is 3 x dt_s = 15 ms
   plan.skip_imu = [&](std::uint32_t, const core::ImuIncrement& m) {
     if (m.stamp_ns == s_to_ns(50.0)) std::this_thread::sleep_for(60ms);  // the link stalls once
     return false;
   };
   publish(pub, run.r, plan);
-  std::this_thread::sleep_for(300ms);
-  ASSERT_TRUE(node.node->wait_idle(10s));
+  wait_delivered(*node.node, sent, 0.99);
   node.node->finish();
   EXPECT_GE(node.node->counters().deadline_missed, 1u);
   const std::string log = node.log_text();

@@ -9,22 +9,16 @@
 
 #include "dds_test_util.hpp"
 #include "tadds/core/error.hpp"
-#include "tadds/dds/latency/experiment.hpp"
 #include "tadds/dds/topics.hpp"
+#include "tadds/latency_dds/experiment.hpp"
+#include "test_util.hpp"
 
 namespace tadds {
 namespace {
 
 namespace ddl = dds::latency;
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using tadds::test::error_of;
 
 template <class PST, class T>
 std::uint32_t wire_size(T sample) {
@@ -79,7 +73,7 @@ TEST(LatencyTypes, SpecsAndErrors) {
 class LatencyDds : public ::testing::Test {
  protected:
   LatencyDds()
-      : qos_(dds::QosProfiles::load(test::source_qos_file())),
+      : qos_(dds::QosProfiles::load(test::source_qos_file()).with(ddl::latency_qos_file())),
         p_(qos_, "tadds.participant.loopback", test::test_domain_id()) {}
   ddl::Matrix matrix(std::vector<std::string> transports, std::vector<std::string> types,
                      std::vector<std::string> sets) {

@@ -13,6 +13,7 @@
 #include "tadds/core/error.hpp"
 #include "tadds/dds/participant.hpp"
 #include "tadds/dds/topics.hpp"
+#include "test_util.hpp"
 
 // Inside namespace tadds: Fast DDS 2.9 declares a global ::dds namespace, so `using namespace tadds`
 // would make dds:: ambiguous.
@@ -21,14 +22,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using tadds::test::error_of;
 
 std::string tmp_path(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("tadds_test_qos_" + std::to_string(::getpid()));

@@ -10,6 +10,7 @@
 #include "tadds/core/error.hpp"
 #include "tadds/denoise/cascade.hpp"
 #include "test_signals.hpp"
+#include "test_util.hpp"
 
 using namespace tadds;
 using namespace tadds::denoise;
@@ -19,14 +20,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using tadds::test::error_of;
 
 ChannelCascade stage1(int level) {
   ChannelCascade c;

@@ -8,20 +8,14 @@
 #include "tadds/core/error.hpp"
 #include "tadds/denoise/dwt.hpp"
 #include "tadds/denoise/wavelet.hpp"
+#include "test_util.hpp"
 
 using namespace tadds;
 using namespace tadds::denoise;
 
 namespace {
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using tadds::test::error_of;
 
 std::vector<double> random_signal(std::size_t n, unsigned seed) {
   std::mt19937_64 rng(seed);

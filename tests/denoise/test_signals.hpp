@@ -7,7 +7,7 @@
 
 #include "tadds/core/types.hpp"
 
-namespace tadds::denoise::test {
+namespace tadds::test {
 
 /// Six channels of IMU-like increments at fs_hz with content in every band (DC, motion,
 /// vibration, white noise), n samples, stamps from t0_ns.
@@ -47,12 +47,12 @@ inline std::vector<double> channel(const std::vector<core::ImuIncrement>& v, int
   return x;
 }
 
-}  // namespace tadds::denoise::test
+}  // namespace tadds::test
 
 #include <Eigen/Dense>
 #include <complex>
 
-namespace tadds::denoise::test {
+namespace tadds::test {
 
 /// Least-squares fit y[n] ~ a cos(2 pi f n) + b sin(2 pi f n) + c over [from, to), f in cycles per
 /// sample. Returns A = a - j b, so that y ~ Re(A e^(j 2 pi f n)) + c.
@@ -70,4 +70,4 @@ inline std::complex<double> fit_tone(const std::vector<double>& y, double f, std
   return {p[0], -p[1]};
 }
 
-}  // namespace tadds::denoise::test
+}  // namespace tadds::test

@@ -204,7 +204,7 @@ static std::vector<std::complex<double>> hann_spectrum(const std::vector<double>
   return spec;
 }
 
-// The measurement on the simulator's data: the default scenario (C-manoeuvre, Table 4
+// The motion-band measurement on the simulator's data: the default scenario (C-manoeuvre, Table 4
 // sensors, flexure, vibration modes at 8/20 Hz angular and 12/25 Hz linear) through the streaming
 // denoiser at 200 Hz settings. Same scenario and seed with the vibration switched off gives the
 // motion the SIMU measures (manoeuvre + flexure; the random streams are independent per process,
@@ -229,7 +229,7 @@ TEST(SimuBands, OnTheSimulatorsSimuData) {
                                                sub_accel = {{0, 1}, {1, 3}, {3, 5}};
   for (int c = 0; c < 6; ++c) {
     const bool gyro = c < 3;
-    const double f_motion = gyro ? 10.0 : 5.0;  // the motion band
+    const double f_motion = gyro ? 10.0 : 5.0;  // the motion band of docs/denoise.md
     const auto x = test::channel(measured, c), y = test::channel(out, c), m = test::channel(motion, c);
     const auto X = hann_spectrum(x, from, to), Y = hann_spectrum(y, from, to), M = hann_spectrum(m, from, to);
     auto gain = [&](double lo, double hi, double* share = nullptr) {

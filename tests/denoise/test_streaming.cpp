@@ -10,6 +10,7 @@
 #include "tadds/denoise/cascade.hpp"
 #include "tadds/denoise/streaming.hpp"
 #include "test_signals.hpp"
+#include "test_util.hpp"
 
 using namespace tadds;
 using namespace tadds::denoise;
@@ -17,14 +18,7 @@ using core::ImuIncrement;
 
 namespace {
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using tadds::test::error_of;
 
 /// Streams `in` in chunks of `chunk` pushes (draining `out` after each chunk), then flushes.
 std::vector<ImuIncrement> run_stream(StreamingDenoiser& d, const std::vector<ImuIncrement>& in, std::size_t chunk) {

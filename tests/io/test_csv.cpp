@@ -8,6 +8,7 @@
 #include "tadds/core/rotations.hpp"
 #include "tadds/io/imu_csv.hpp"
 #include "tadds/io/nav_csv.hpp"
+#include "test_util.hpp"
 
 namespace fs = std::filesystem;
 using namespace tadds;
@@ -22,14 +23,8 @@ void write_text(const std::string& path, const std::string& text) {
   std::ofstream(path) << text;
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using tadds::test::error_of;
+
 }  // namespace
 
 TEST(ImuCsv, RoundTripIsExact) {

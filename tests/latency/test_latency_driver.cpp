@@ -17,20 +17,14 @@
 #include "tadds/latency/process.hpp"
 #include "tadds/latency/report.hpp"
 #include "tadds/latency/udp.hpp"
+#include "test_util.hpp"
 
 namespace tadds {
 namespace {
 
 using namespace latency;
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using tadds::test::error_of;
 
 /// Answers synchronously from send(), except the pings `drop` selects; `ignore_first` pings
 /// are never answered (discovery not complete yet).

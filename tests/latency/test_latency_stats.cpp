@@ -16,6 +16,7 @@
 #include "tadds/core/error.hpp"
 #include "tadds/latency/report.hpp"
 #include "tadds/latency/stats.hpp"
+#include "test_util.hpp"
 
 namespace tadds {
 namespace {
@@ -24,14 +25,7 @@ using latency::Histogram;
 using latency::percentile_rank;
 using latency::summarize;
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using tadds::test::error_of;
 
 std::vector<double> one_to(int n) {
   std::vector<double> v(static_cast<std::size_t>(n));

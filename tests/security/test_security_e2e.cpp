@@ -34,7 +34,7 @@ tadds::test::Cmd tadds_cmd(const std::string& args) {
 }
 
 int domain() {
-  return 100 + static_cast<int>(::getpid() % 100);
+  return tadds::test::test_domain_id();
 }
 
 std::string common(const SecTopics& t) {

@@ -16,6 +16,7 @@
 #include "tadds/core/error.hpp"
 #include "tadds/dds/participant.hpp"
 #include "tadds/dds/security.hpp"
+#include "test_util.hpp"
 
 namespace fs = std::filesystem;
 namespace tdds = tadds::dds;
@@ -57,14 +58,7 @@ tdds::SecurityFilesInfo check(const fs::path& dir, const std::string& identity,
   return tdds::check_security_files(q.participant_qos(profile), profile);
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const tadds::Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using tadds::test::error_of;
 
 }  // namespace
 

@@ -35,7 +35,8 @@ namespace {
 
 /// A domain of its own range (the other tests use 100..199), so its RTPS ports are ours alone.
 int wire_domain() {
-  return 200 + static_cast<int>(::getpid() % 30);
+  static const int d = tadds::test::claim_domain_id(200, 30);
+  return d;
 }
 
 /// UDP payloads seen on lo to or from the RTPS ports of `domain` (7400 + 250 * domain, 250 ports).

@@ -1,4 +1,4 @@
-// Statistics of the simulated randomness over long (but cheap) runs (issue #3): normal variates,
+// Statistics of the simulated randomness over long (but cheap) runs: normal variates,
 // Allan deviation of the sensor noise at τ = 1 s, biases from long averages, and variance and
 // correlation time of every Markov process, each within 10 % of its configuration.
 #include <gtest/gtest.h>

@@ -155,7 +155,7 @@ TEST(Simulate, MinsErrorsWhenConfigured) {
 }
 
 TEST(Simulate, SimuTruthConsistency) {
-  // Issue #3: mechanizing error-free SIMU increments reproduces the SIMU's own truth (lever arm,
+  // Mechanizing error-free SIMU increments reproduces the SIMU's own truth (lever arm,
   // mounting and flexure included) to the order of the mechanization tests.
   const SimResult r = simulate(two_station_scenario(), 11);
   for (const SimuStream& s : r.simu) {

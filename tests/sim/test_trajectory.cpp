@@ -1,5 +1,5 @@
 // Trajectory generator: internal consistency of the truth (finite differences), exactness of the
-// increments, the C-manoeuvre's shape, and the mechanization accuracy on it (issue #3).
+// increments, the C-manoeuvre's shape, and the mechanization accuracy on it.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -189,7 +189,7 @@ TEST(Trajectory, IncrementsAreExactIntegrals) {
 }
 
 TEST(Trajectory, MechanizationThroughTheCManoeuvre) {
-  // Issue #3: error-free IMU through the default C-manoeuvre: attitude < 1e-6 rad,
+  // Error-free IMU through the default C-manoeuvre: attitude < 1e-6 rad,
   // velocity < 1e-3 m/s, position < 0.1 m against truth, at both IMU rates.
   const Trajectory traj(c_manoeuvre_plan());
   for (double rate : {100.0, 200.0}) {

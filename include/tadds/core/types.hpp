@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 #include <cstdint>
 
 namespace tadds::core {
@@ -20,6 +21,10 @@ using TimeNs = std::int64_t;
 inline constexpr double ns_to_s(TimeNs t_ns) {
   return static_cast<double>(t_ns) * 1e-9;
 }
+/// Seconds (e.g. as read from a file) to ns, rounded to the nearest ns.
+inline TimeNs s_to_ns(double t_s) {
+  return static_cast<TimeNs>(std::llround(t_s * 1e9));
+}
 
 /// One IMU output sample: angle and velocity increments over [stamp_ns - interval, stamp_ns].
 struct ImuIncrement {
@@ -28,7 +33,17 @@ struct ImuIncrement {
   Vec3 dtheta_b_rad = Vec3::Zero();  ///< angle increment, b frame [rad]
   Vec3 dv_b_mps = Vec3::Zero();      ///< velocity increment (integrated specific force), b frame [m/s]
   std::uint64_t seq = 0;             ///< per-sensor sequence number
-  std::uint32_t status = 0;          ///< IMU status bits (0 = good), see idl/ImuSample.idl
+  std::uint32_t status = 0;          ///< ImuStatus bits (0 = good)
+};
+
+/// Bits of ImuIncrement::status (same values as idl/ImuSample.idl IMU_STATUS_*).
+enum ImuStatus : std::uint32_t {
+  kImuGyroSaturated = 1,   ///< a gyro channel hit its range
+  kImuAccelSaturated = 2,  ///< an accelerometer channel hit its range
+  kImuSensorFault = 4,     ///< built-in test failed
+  kImuSimulated = 256,     ///< produced by the tadds simulator (informative)
+  /// The bits that make a sample unusable.
+  kImuErrorBits = kImuGyroSaturated | kImuAccelSaturated | kImuSensorFault,
 };
 
 /// Validity bits of NavSample::validity (same values as idl/NavSolution.idl).

@@ -3,8 +3,10 @@
 //
 // Which file: an explicit path (--qos-file) if given; else FASTRTPS_DEFAULT_PROFILES_FILE if set
 // (as Fast DDS users expect); else tadds_qos.xml of this build's source tree, else of the
-// installation (<prefix>/share/tadds/qos). A missing file, malformed XML (with its line) or an
-// unknown profile name throws tadds::Error naming the file and the profile.
+// installation: <dir of the executable>/../share/tadds/qos (a relocated installation works),
+// else <prefix>/share/tadds/qos as configured. More files can add profiles (with()), e.g. the
+// latency tool's own. A missing file, malformed XML (with its line) or an unknown profile name
+// throws tadds::Error naming the file(s) and the profile.
 // Fast DDS keeps loaded profiles process-wide, so loading the same file twice is a no-op here.
 
 #include <fastdds/dds/core/policy/QosPolicies.hpp>
@@ -28,11 +30,19 @@ class QosProfiles {
   static std::string resolve_path(const std::string& explicit_path = {});
   /// The tadds default file (source tree, else installed); throws if neither exists.
   static std::string default_file();
+  /// A profiles file installed beside tadds_qos.xml (`name`: e.g. "tadds_latency_qos.xml"), by the
+  /// same search (`source_path` first); throws naming the places looked at.
+  static std::string installed_file(const std::string& name, const std::string& source_path);
 
   /// Loads (once per process) and indexes the profiles of the resolved file.
   static QosProfiles load(const std::string& explicit_path = {});
+  /// The same profiles plus those of another file (loaded once per process, after this one's:
+  /// it may use this one's transport descriptors).
+  QosProfiles with(const std::string& extra_path) const;
 
-  const std::string& path() const { return path_; }
+  /// The first file (the one the others add to).
+  const std::string& path() const { return paths_.front(); }
+  const std::vector<std::string>& paths() const { return paths_; }
   bool has(ProfileKind kind, const std::string& name) const;
   /// Throws tadds::Error if `name` is not a profile of `kind` in the file, listing those that are.
   void require(ProfileKind kind, const std::string& name) const;
@@ -49,7 +59,9 @@ class QosProfiles {
   const std::optional<SecurityIdentity>& security() const { return security_; }
 
  private:
-  std::string path_;
+  static void load_into_fast_dds(const std::string& path);
+  std::string files_text() const;
+  std::vector<std::string> paths_;
   std::optional<SecurityIdentity> security_;
   std::map<ProfileKind, std::vector<std::string>> names_;
 };

@@ -1,7 +1,8 @@
 #pragma once
 // Filter tuning: initial covariance P0, process noise Q, measurement noise R and the gates, all SI.
-// Where the numbers come from (the sensor specification of the scenario, paper Table 4 by
-// default) is documented in docs/filter.md; study/filter_tuning.hpp derives them from a scenario.
+// Where the numbers come from (the installation file: the sensor grade, the tolerances and the
+// structure; paper Table 4 by default) is documented in docs/filter.md; config/tuning.hpp derives
+// them from the installation.
 //
 // P0 and the initialisation: the SIMU attitude is initialised from the MINS and the nominal
 // mounting, C̃_bn(0) = C_an C̃_ba. With the true mounting C_ab = exp([ζ×]) C̃_ab this makes
@@ -16,6 +17,7 @@
 #include <cstdint>
 
 #include "tadds/core/types.hpp"
+#include "tadds/core/units.hpp"
 #include "tadds/filter/layout.hpp"
 #include "tadds/filter/process_model.hpp"
 
@@ -25,9 +27,9 @@ struct FilterConfig {
   // ---- initial 1σ ----
   core::Vec3 init_vel_sigma_n_mps = core::Vec3::Constant(0.1);
   core::Vec3 init_att_extra_sigma_n_rad = core::Vec3::Constant(1e-4);  ///< P_φ,extra (see above)
-  core::Vec3 init_accel_bias_sigma_b_mps2 = core::Vec3::Constant(200e-6 * 9.80665);
-  core::Vec3 init_gyro_bias_sigma_b_radps = core::Vec3::Constant(4.84813681109536e-6);  ///< 1 °/h
-  core::Vec3 init_mount_sigma_b_rad = core::Vec3::Constant(0.0174532925199433);         ///< ζ_stat, 1°
+  core::Vec3 init_accel_bias_sigma_b_mps2 = core::Vec3::Constant(200.0 * units::kMicroG_mps2);
+  core::Vec3 init_gyro_bias_sigma_b_radps = core::Vec3::Constant(units::kDegPerHour_radps);  ///< 1 °/h
+  core::Vec3 init_mount_sigma_b_rad = core::Vec3::Constant(units::deg(1.0));                 ///< ζ_stat, 1°
   core::Vec3 init_flex_sigma_b_rad = core::Vec3::Zero();  ///< ζ_flex(0) (all layouts: part of φ(0))
   /// ζ̇_flex(0) of the second-order flexure (24 states; its stationary 1σ β σ). Uncorrelated with
   /// ζ_flex(0) (a stationary process and its rate are), so it has no share in φ(0).

@@ -1,6 +1,7 @@
 #pragma once
-// State layouts of the three filter variants (docs/ALGORITHM.md "States", paper eq. 19/20).
-// Each variant has exactly ONE table: the offsets of its 3-vector blocks (−1 = block absent) and
+// State layouts of the filter models (docs/ALGORITHM.md "States", paper eq. 19/20): V (15 states),
+// V&ATT (21), its wing models with second-order flexure (24, 30) and the 18-state model of
+// V&ATT+wavelet. Each layout has exactly ONE table: the offsets of its 3-vector blocks (−1 = block absent) and
 // the state count. Every matrix and vector type of the filter is sized from that table.
 //
 //   block        frame  unit     meaning
@@ -9,8 +10,8 @@
 //   accel_bias   b      m/s²     accelerometer bias ε_a (measured = true + ε_a)
 //   gyro_bias    b      rad/s    gyro bias ε_g
 //   zeta_stat    b      rad      static mounting misalignment, nominal C_ab = (I − [ζ×]) true C_ab
-//   zeta_flex    b      rad      flexure part of ζ (random walk or Gauss-Markov); absent in V and
-//                                V&ATT+wavelet
+//   zeta_flex    b      rad      flexure part of ζ (first-order Gauss-Markov by default, the paper's
+//                                random walk, or second order in 24/30); absent in V and 18 states
 //   zeta_flex_rate b    rad/s    ζ̇_flex of the second-order flexure model (24 states only)
 //   lever_arm    a      m        lever-arm error δr = true − nominal (static part)
 //   lever_flex   a      m        linear flexure r_f of the lever arm (30 states only)
@@ -28,7 +29,7 @@ namespace tadds::filter {
 /// The variants compared by the paper (same numbering as idl/AlignmentState.idl FilterVariant).
 enum class Variant : std::uint32_t {
   kV = 0,           ///< velocity matching, 15 states
-  kVAtt = 1,        ///< velocity + attitude matching, 21 states (ζ_stat constant, ζ_flex random walk)
+  kVAtt = 1,        ///< velocity + attitude matching, 21 states (ζ_stat constant, ζ_flex Gauss-Markov)
   kVAttWavelet = 2  ///< velocity + attitude matching on denoised data, 18 states (one ζ, ζ̇ = 0)
 };
 // (The 24-state model is V&ATT with a second-order flexure; it is a state model of the kVAtt

@@ -54,7 +54,4 @@ std::vector<core::ImuIncrement> read_imu_csv(const std::string& path);
 void write_imu_csv(const std::string& path, const std::vector<core::ImuIncrement>& samples,
                    const std::vector<std::string>& comments = {});
 
-/// Seconds (as read from a file) to integer ns, rounding to the nearest ns.
-core::TimeNs seconds_to_ns(double t_s);
-
 }  // namespace tadds::io

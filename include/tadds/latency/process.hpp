@@ -49,7 +49,6 @@ class ChildProcess {
 };
 
 /// The path of this executable (/proc/self/exe).
-std::string self_executable();
 
 /// Names of the Fast DDS files in `dir` (fastrtps_* and sem.fastrtps_*).
 std::set<std::string> fastdds_shm_files(const std::string& dir = "/dev/shm");

@@ -17,7 +17,7 @@ namespace tadds::latency {
 
 /// What a case measures.
 enum class Role {
-  tadds,         ///< a tadds type with its own project profile: the figure the issue targets
+  tadds,         ///< a tadds type with its own project profile: the figure the latency target is about
   matrix,        ///< any other type x QoS combination of the experiment matrix
   baseline_udp,  ///< raw UDP socket ping-pong of the same payload size
   baseline_dds,  ///< plain Fast DDS ping-pong, minimal type (LatencyPing) of the same size
@@ -92,7 +92,7 @@ struct CaseResult {
 /// round with answered samples in both).
 std::optional<RoundRatio> round_ratio(const CaseResult& c, const CaseResult& baseline);
 
-/// The verdict on the issue's target for a tadds case: "met" / "NOT met" when the 95 % interval of
+/// The verdict on the latency target for a tadds case: "met" / "NOT met" when the 95 % interval of
 /// the per-round ratio lies below / above kTargetRatioP50, "undecided" when it straddles it; with
 /// one round (no interval) the pooled ratio decides. "" for a case without a DDS ratio.
 std::string target_verdict(const CaseResult& c);
@@ -101,7 +101,7 @@ std::string target_verdict(const CaseResult& c);
 /// baseline that is not in `cases`.
 void compute_ratios(std::vector<CaseResult>& cases);
 
-/// The issue's target: p50 within 10 % of the plain DDS baseline on the same transport.
+/// The latency target: p50 within 10 % of the plain DDS baseline on the same transport.
 inline constexpr double kTargetRatioP50 = 1.10;
 
 nlohmann::json to_json(const Summary& s);

@@ -1,7 +1,7 @@
 #pragma once
 // pipeline::Aligner — transfer alignment of ONE SIMU to the MINS: the one place where the
 // streaming denoiser, the SIMU strapdown mechanization and the error-state filter meet
-// (docs/filter.md, docs/ARCHITECTURE.md). The offline CLI, the Monte Carlo study and the DDS
+// (docs/filter.md; README "Architecture"). The offline CLI, the Monte Carlo study and the DDS
 // alignment participant all drive it the same way:
 //
 //   Aligner a(cfg);
@@ -44,6 +44,7 @@
 
 #include "tadds/core/mechanization.hpp"
 #include "tadds/core/types.hpp"
+#include "tadds/core/units.hpp"
 #include "tadds/denoise/streaming.hpp"
 #include "tadds/filter/config.hpp"
 #include "tadds/filter/layout.hpp"
@@ -86,12 +87,12 @@ struct AlignerConfig {
   double propagation_step_s = 0.0;  ///< covariance propagation step (0: every SIMU sample)
   double output_rate_hz = 10.0;     ///< estimates per second of SIMU time (0: on health changes only)
 
-  double imu_rate_hz = 0.0;      ///< nominal SIMU rate (0: from the first sample's dt_s)
-  double imu_max_fill_s = 0.25;  ///< gaps up to this are bridged; longer ones restart
-  double mins_max_gap_s = 0.1;   ///< MINS interpolation across time steps up to this
-  double mins_wait_s = 1.0;      ///< SIMU data waits at most this long for MINS data, then coasts
-  double convergence_sigma_rad = 2.908882086657216e-4;  ///< CONVERGED below this mounting σ (1′; cleared above 1.25×)
-  double health_hold_s = 2.0;  ///< event bits (gap, gated, bad input, fault) stay set this long
+  double imu_rate_hz = 0.0;                           ///< nominal SIMU rate (0: from the first sample's dt_s)
+  double imu_max_fill_s = 0.25;                       ///< gaps up to this are bridged; longer ones restart
+  double mins_max_gap_s = 0.1;                        ///< MINS interpolation across time steps up to this
+  double mins_wait_s = 1.0;                           ///< SIMU data waits at most this long for MINS data, then coasts
+  double convergence_sigma_rad = units::arcmin(1.0);  ///< CONVERGED below this mounting σ (cleared above 1.25×)
+  double health_hold_s = 2.0;                         ///< event bits (gap, gated, bad input, fault) stay set this long
 
   /// Throws tadds::Error naming the field.
   void validate() const;

@@ -50,7 +50,7 @@ struct TypeSpec {
   std::string project_qos_set() const;
   /// True if `set` is one of the project's profile sets for this type: project_qos_set() or one of
   /// the family's other sets (`tadds.imu`, `tadds.imu.reliable`, ...). Such a case counts as a
-  /// tadds topic (role tadds) against the target.
+  /// tadds topic (role tadds) against the latency target.
   bool is_project_qos_set(const std::string& set) const;
   bool operator==(const TypeSpec& o) const { return kind == o.kind && ping_bytes == o.ping_bytes; }
 };

@@ -1,4 +1,4 @@
-#include "tadds/dds/latency/pingpong.hpp"
+#include "tadds/latency_dds/pingpong.hpp"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,8 @@
-#include "tadds/dds/latency/experiment.hpp"
+#include "tadds/latency_dds/experiment.hpp"
+
+#ifndef TADDS_SOURCE_LATENCY_QOS_FILE
+#error "TADDS_SOURCE_LATENCY_QOS_FILE must be defined by the build"
+#endif
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>
@@ -18,6 +22,10 @@
 #include "tadds/latency/udp.hpp"
 
 namespace tadds::dds::latency {
+
+std::string latency_qos_file() {
+  return QosProfiles::installed_file("tadds_latency_qos.xml", TADDS_SOURCE_LATENCY_QOS_FILE);
+}
 
 namespace lat = tadds::latency;
 
@@ -282,7 +290,7 @@ PingRun run_ping(const Matrix& m, const PingSettings& s, const std::atomic<bool>
   run.settings = plan_json(s);
   run.settings["topic_prefix"] = m.topic_prefix;
 
-  auto qos = QosProfiles::load(m.qos_file);
+  auto qos = QosProfiles::load(m.qos_file).with(latency_qos_file());
   if (m.security) qos.set_security(*m.security);
   // Participants: one per transport for the ping side, one more for in-process echoes.
   std::map<std::string, std::unique_ptr<Participant>> ping_p, echo_p;
@@ -416,7 +424,7 @@ PingRun run_ping(const Matrix& m, const PingSettings& s, const std::atomic<bool>
 
 void serve_pong(const Matrix& m, const PongSettings& s, const std::atomic<bool>& stop, std::ostream& log) {
   m.validate();
-  auto qos = QosProfiles::load(m.qos_file);
+  auto qos = QosProfiles::load(m.qos_file).with(latency_qos_file());
   if (m.security) qos.set_security(*m.security);
   std::map<std::string, std::unique_ptr<Participant>> parts;
   for (const auto& t : m.transports)

@@ -12,16 +12,6 @@
 // - DDS: LatencyPing of the same serialized size over the same transport (same participant
 //   profile and placement), with the plain profile set of the same reliability kind:
 //   tadds.latency.reliable or tadds.latency.best_effort (keep last 1, volatile, data-sharing off).
-//
-// Extending it with the pipeline latency (issue #7, needs the live alignment participant of #6):
-// a new CaseKind::pipeline whose PingChannel publishes ImuSample on the SIMU topic (seq = the
-// store's sequence number, stamp_ns = the intended send time) and reads AlignmentState of that
-// sensor_id; each state answers every IMU sample it includes through
-// SampleStore::mark_received_through(seq of its last included sample); the CaseInfo says
-// latency_scale = 1 (one way: publisher and reader are in this process, one clock) and
-// latency_offset_ns = the state's denoise_delay_s. The "echo" is the alignment participant (and a
-// NavSolution publisher) started like the pong (latency::ChildProcess); fixed-rate mode only.
-// Statistics, ratios, JSON, CSV and the plot need no change.
 
 #include <atomic>
 #include <iosfwd>
@@ -31,10 +21,14 @@
 #include <string>
 #include <vector>
 
-#include "tadds/dds/latency/pingpong.hpp"
 #include "tadds/latency/report.hpp"
+#include "tadds/latency_dds/pingpong.hpp"
 
 namespace tadds::dds::latency {
+
+/// The latency tool's own QoS profiles file (qos/tadds_latency_qos.xml: its ping-pong endpoint
+/// and baseline profiles), loaded after the component's: source tree, else installed.
+std::string latency_qos_file();
 
 /// Where the echo runs and over which participant profile.
 struct TransportSpec {
