@@ -167,6 +167,11 @@ struct Aligner::Impl {
   std::uint32_t imu_gaps = 0, bad_samples = 0;
   bool have_last = false;
   core::ImuIncrement last;
+  // the error of bridging a gap of 1..kBridgeSpans samples (track_interpolation_error)
+  std::array<Vec3, kBridgeSpans + 2> recent_w{}, recent_a{};  // rates of the last consecutive samples
+  std::size_t recent_n = 0;
+  BridgeNoise bridge_var_w{}, bridge_var_a{};  // [rad²/s²], [m²/s⁴]: per gap length, per axis
+  std::array<std::uint64_t, kBridgeSpans> bridge_samples{};
   TimeNs nominal_dt_ns = 0;
   TimeNs now_ns = 0;  // stamp of the last SIMU sample processed
   bool stale = false;
@@ -232,7 +237,9 @@ struct Aligner::Impl {
     return true;
   }
 
-  bool push_imu(const core::ImuIncrement& s) {
+  bool push_imu(const core::ImuIncrement& in) {
+    core::ImuIncrement s = in;
+    s.status &= ~(kImuBridged | kImuBridgeGapMask);  // only the pipeline sets them
     if (!s.dtheta_b_rad.allFinite() || !s.dv_b_mps.allFinite() || !std::isfinite(s.dt_s)) {
       bad(describe(s) + ": non-finite value");
       return false;
@@ -288,6 +295,7 @@ struct Aligner::Impl {
         mark(kHealthImuGap);
       }
     }
+    track_interpolation_error(s);
     feed(s);
     last = s;
     have_last = true;
@@ -296,8 +304,46 @@ struct Aligner::Impl {
     return true;
   }
 
-  /// Bridges a gap by increments interpolated between the samples on either side.
+  /// The error bridging makes, learnt from the data: over the last consecutive samples, for each
+  /// gap length k = 1..kBridgeSpans, the interior k samples' rates against the line between their
+  /// neighbours, summed over the gap (the angle / velocity error of the gap is that sum × dt),
+  /// squared and averaged over ~2 s, per axis. It holds the SIMU's vibration and noise that
+  /// interpolation cannot know; the engine adds it to P for each bridged gap.
+  void track_interpolation_error(const core::ImuIncrement& s) {
+    const bool consecutive =
+        have_last && s.seq == last.seq + 1 && 2 * (s.stamp_ns - last.stamp_ns) <= 3 * nominal_dt_ns;
+    if (!consecutive) recent_n = 0;
+    recent_w[recent_n % recent_w.size()] = s.dtheta_b_rad / s.dt_s;
+    recent_a[recent_n % recent_a.size()] = s.dv_b_mps / s.dt_s;
+    ++recent_n;
+    const double alpha = std::min(1.0, s.dt_s / 2.0);          // ~2 s memory
+    const auto at = [&](const auto& ring, std::size_t back) {  // back = 0: the newest
+      return ring[(recent_n - 1 - back) % ring.size()];
+    };
+    for (std::size_t k = 1; k <= kBridgeSpans && recent_n >= k + 2; ++k) {
+      const Vec3 w0 = at(recent_w, k + 1), w1 = at(recent_w, 0), a0 = at(recent_a, k + 1), a1 = at(recent_a, 0);
+      Vec3 ew = Vec3::Zero(), ea = Vec3::Zero();
+      for (std::size_t i = 1; i <= k; ++i) {  // interior sample i after the first end point
+        const double u = static_cast<double>(i) / static_cast<double>(k + 1);
+        ew += at(recent_w, k + 1 - i) - (w0 + u * (w1 - w0));
+        ea += at(recent_a, k + 1 - i) - (a0 + u * (a1 - a0));
+      }
+      auto& vw = bridge_var_w[k - 1];
+      auto& va = bridge_var_a[k - 1];
+      if (bridge_samples[k - 1]++ == 0) {
+        vw = ew.cwiseAbs2();
+        va = ea.cwiseAbs2();
+      } else {
+        vw += alpha * (ew.cwiseAbs2() - vw);
+        va += alpha * (ea.cwiseAbs2() - va);
+      }
+    }
+  }
+
+  /// Bridges a gap by increments interpolated between the samples on either side, marked
+  /// kImuBridged: the engine adds the interpolation error (track_interpolation_error) to P.
   void fill_gap(const core::ImuIncrement& s, TimeNs step) {
+    engine->set_bridge_noise(bridge_var_w, bridge_var_a);
     const long k = std::lround(static_cast<double>(step) / static_cast<double>(nominal_dt_ns)) - 1;
     const double dt = core::ns_to_s(step) / static_cast<double>(k + 1);
     const Vec3 w0 = last.dtheta_b_rad / last.dt_s, w1 = s.dtheta_b_rad / s.dt_s;
@@ -310,7 +356,8 @@ struct Aligner::Impl {
       f.dtheta_b_rad = (w0 + u * (w1 - w0)) * dt;
       f.dv_b_mps = (a0 + u * (a1 - a0)) * dt;
       f.seq = last.seq;
-      f.status = 0;
+      f.status = kImuBridged;
+      if (i == 1) f.status |= static_cast<std::uint32_t>(std::min<long>(k, 127)) << 24;
       feed(f);
       ++counters.imu_filled;
     }

@@ -3,6 +3,7 @@
 // (engine_<layout>.cpp, separate translation units so they compile in parallel).
 // What it does per SIMU sample, and why, is described in include/tadds/pipeline/aligner.hpp.
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -24,6 +25,8 @@ using core::TimeNs;
 using core::Vec3;
 
 constexpr TimeNs kNever = std::numeric_limits<TimeNs>::max();
+using core::kImuBridged;
+using core::kImuBridgeGapMask;
 using core::kImuErrorBits;
 constexpr std::uint32_t kNavNeededForVelocity =
     core::kNavValidPosition | core::kNavValidVelocity | core::kNavValidAttitude | core::kNavValidRate;
@@ -57,6 +60,10 @@ struct StepEvents {
   bool vel_skipped_invalid = false;  // a velocity update was due but the MINS data lacks a needed group
 };
 
+/// Gap lengths whose bridging error is measured; longer gaps scale the longest one's by (k/K)².
+constexpr std::size_t kBridgeSpans = 4;
+using BridgeNoise = std::array<Vec3, kBridgeSpans>;
+
 class EngineBase {
  public:
   virtual ~EngineBase() = default;
@@ -65,9 +72,19 @@ class EngineBase {
   virtual void fill(AlignmentEstimate& e) const = 0;
   virtual FilterSnapshot snapshot() const = 0;
   virtual double mount_sigma_max() const = 0;
+  /// Per gap length k = 1..kBridgeSpans, the variance per axis of the rate [rad²/s²] and
+  /// specific force [m²/s⁴] errors of a bridged gap, summed over its k increments (pipeline:
+  /// track_interpolation_error).
+  void set_bridge_noise(const BridgeNoise& var_w, const BridgeNoise& var_a) {
+    bridge_var_w_ = var_w;
+    bridge_var_a_ = var_a;
+  }
   bool initialized = false;
   filter::UpdateCounters vel_c, att_c;
   Aligner::InnovationFn on_innovation;  // set by the Aligner (may be empty)
+
+ protected:
+  BridgeNoise bridge_var_w_{}, bridge_var_a_{};
 };
 
 template <class L>
@@ -125,6 +142,15 @@ class Engine final : public EngineBase {
     cur.dv_b_mps -= ba_ * s.dt_s;
     nav_ = core::mechanize_step(nav_, prev_, cur);
     prev_ = cur;
+    // A bridged gap's error e (its rate errors summed, × dt) goes into φ and δv as C_bn e: all of
+    // it at the gap's first increment, from the variance measured for that gap length.
+    if ((s.status & core::kImuBridged) && (s.status & core::kImuBridgeGapMask)) {
+      const std::size_t k = (s.status & core::kImuBridgeGapMask) >> 24;
+      const std::size_t j = std::min(k, kBridgeSpans) - 1;
+      const double scale = k <= kBridgeSpans ? 1.0 : std::pow(static_cast<double>(k) / kBridgeSpans, 2);
+      bridge_theta_ += scale * bridge_var_w_[j] * s.dt_s * s.dt_s;
+      bridge_v_ += scale * bridge_var_a_[j] * s.dt_s * s.dt_s;
+    }
 
     filter::ProcessInputs in;
     in.C_bn = nav_.q_bn.toRotationMatrix();
@@ -310,6 +336,13 @@ class Engine final : public EngineBase {
     Cov qc = qc_const_;  // the constant part, plus the attitude-dependent one averaged over the step
     qc.template topLeftCorner<filter::kDyn, filter::kDyn>() += qc_top_acc_ / t_acc_;
     ekf_.propagate(Model::discretise(f, qc, t_acc_, cfg_.filter.process));
+    if (!bridge_theta_.isZero(0.0) || !bridge_v_.isZero(0.0)) {
+      const Mat3 C_bn = nav_.q_bn.toRotationMatrix();
+      ekf_.add_noise(L::kPhi, C_bn * bridge_theta_.asDiagonal() * C_bn.transpose());
+      ekf_.add_noise(L::kDv, C_bn * bridge_v_.asDiagonal() * C_bn.transpose());
+      bridge_theta_.setZero();
+      bridge_v_.setZero();
+    }
     clear_accumulator();
   }
   void clear_accumulator() {
@@ -358,7 +391,8 @@ class Engine final : public EngineBase {
   filter::Ekf<L> ekf_;
   Cov p0_ = Cov::Identity();
   Top f_acc_ = Top::Zero();
-  const Cov qc_const_;  // Model::noise_cov_constant of the configuration
+  const Cov qc_const_;                                          // Model::noise_cov_constant of the configuration
+  Vec3 bridge_theta_ = Vec3::Zero(), bridge_v_ = Vec3::Zero();  // their variance, b axes, not in P yet
   Eigen::Matrix<double, filter::kDyn, filter::kDyn> qc_top_acc_ =
       Eigen::Matrix<double, filter::kDyn, filter::kDyn>::Zero();
   double t_acc_ = 0.0;

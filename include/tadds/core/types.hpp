@@ -42,6 +42,12 @@ enum ImuStatus : std::uint32_t {
   kImuAccelSaturated = 2,  ///< an accelerometer channel hit its range
   kImuSensorFault = 4,     ///< built-in test failed
   kImuSimulated = 256,     ///< produced by the tadds simulator (informative)
+  /// Set by the pipeline on the increments it interpolates across a gap (the filter adds the
+  /// interpolation's error to its covariance); never on the wire: cleared on input.
+  kImuBridged = 1u << 31,
+  /// With kImuBridged, on the first increment of a gap only: the gap's length in samples (bits
+  /// 24..30, saturated at 127). Also cleared on input.
+  kImuBridgeGapMask = 0x7Fu << 24,
   /// The bits that make a sample unusable.
   kImuErrorBits = kImuGyroSaturated | kImuAccelSaturated | kImuSensorFault,
 };

@@ -152,6 +152,11 @@ class Ekf {
     p_ = (0.5 * (p_ + p_.transpose())).eval();
   }
 
+  /// Adds a symmetric 3×3 process noise `q` to the diagonal block of P at `offset`.
+  void add_noise(int offset, const core::Mat3& q) {
+    p_.template block<3, 3>(offset, offset) += 0.5 * (q + q.transpose());
+  }
+
   /// Finite and positive definite? Repairs P if not (see the header comment).
   CovarianceStatus check_covariance(const Cov& fallback) {
     if (!p_.allFinite()) {
