@@ -27,8 +27,8 @@ PKGS=("${DEMO[@]}"
   python3-numpy python3-pywt
   # second DDS vendor for interop tests
   cyclonedds-dev cyclonedds-tools
-  # process helpers used by tests
-  procps iproute2 time
+  # process helpers used by tests; nftables: the faults of the namespace lab (scripts/lab.sh)
+  procps iproute2 time nftables
 )
 if [[ "${1:-}" == "--demo" ]]; then
   PKGS=("${DEMO[@]}")

@@ -42,8 +42,17 @@ void add_align_config_options(CLI::App& sub, AlignOptions& o) {
                  "SIMU data waits this long [s of SIMU time] for MINS data before the filter coasts (overrides the "
                  "installation)")
       ->check(CLI::PositiveNumber);
-  sub.add_option("--sensor-id", o.sensor_ids,
-                 "Station(s) to align (repeatable; default: every station live, the first offline)");
+  sub.add_option_function<std::vector<std::string>>(
+         "--sensor-id",
+         [&o](const std::vector<std::string>& v) {
+           for (const auto& spec : v) {
+             const auto ids = parse_sensor_ids(spec);
+             o.sensor_ids.insert(o.sensor_ids.end(), ids.begin(), ids.end());
+           }
+         },
+         "Station(s) to align: ID, FIRST-LAST or a comma list of them (repeatable; default: every station live, "
+         "the first offline); live, only these sensors' IMU data is delivered (a content-filtered topic)")
+      ->delimiter(',');
   sub.add_option("--warm-start", o.warm_start_path,
                  "Start from the mounting and lever arm of an earlier alignment's calibration.yaml (1-sigma times "
                  "--warm-start-inflation) instead of the installation's tolerances");
@@ -54,6 +63,22 @@ void add_align_config_options(CLI::App& sub, AlignOptions& o) {
   sub.add_option("--calibration", o.calibration_path,
                  "Where the calibration (calibration.yaml) is written at the end (default: next to --out offline, in "
                  "--out-dir live, else the current directory; '' for none)");
+}
+
+std::vector<std::uint32_t> parse_sensor_ids(const std::string& spec) {
+  const auto number = [&](const std::string& t) -> std::uint32_t {
+    if (t.empty() || t.size() > 9 || t.find_first_not_of("0123456789") != std::string::npos)
+      throw CLI::ValidationError("--sensor-id", "'" + spec + "' is not ID or FIRST-LAST (non-negative integers)");
+    return static_cast<std::uint32_t>(std::stoul(t));
+  };
+  const auto dash = spec.find('-');
+  if (dash == std::string::npos) return {number(spec)};
+  const std::uint32_t a = number(spec.substr(0, dash)), b = number(spec.substr(dash + 1));
+  if (b < a || b - a >= 4096)
+    throw CLI::ValidationError("--sensor-id", "range '" + spec + "' must go up and hold at most 4096 ids");
+  std::vector<std::uint32_t> ids;
+  for (std::uint32_t i = a; i <= b; ++i) ids.push_back(i);
+  return ids;
 }
 
 config::Installation installation_of(const AlignOptions& o) {

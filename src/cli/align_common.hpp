@@ -36,6 +36,7 @@ struct AlignOptions {
   // live
   std::string out_dir;  ///< align_<sensor_id>.csv per sensor (appended to by a restarted aligner)
   bool exit_when_done = false;
+  bool reliable = false;  ///< live: lossless reader profiles and an unbounded MINS wait (replays)
   double duration_s = 0.0;
   std::optional<std::uint32_t> mins_source_id;
   double imu_deadline_periods = 3.0;  ///< the node's own IMU deadline [sample periods] (0: off)
@@ -51,6 +52,9 @@ void add_align_config_options(CLI::App& sub, AlignOptions& o);
 /// The installation named by --installation (or --scenario's), with the filter overrides applied
 /// to every station. Throws tadds::Error saying what to pass when neither is given.
 config::Installation installation_of(const AlignOptions& o);
+
+/// "--sensor-id" values: "ID" or "FIRST-LAST" (CLI::ValidationError otherwise).
+std::vector<std::uint32_t> parse_sensor_ids(const std::string& spec);
 /// The warm-start priors per sensor (empty without --warm-start); calibrations of stations the
 /// installation does not have are an error naming them.
 std::map<std::uint32_t, config::StationPrior> warm_start_of(const AlignOptions& o, const config::Installation& inst);

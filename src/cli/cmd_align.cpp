@@ -120,6 +120,11 @@ void register_align(CLI::App& app, Context& ctx) {
   sub->add_option("--out-dir", o->out_dir,
                   "live: write align_<sensor_id>.csv per sensor into this directory (a restarted aligner continues "
                   "its files and resumes from their last state)");
+  auto* reliable = sub->add_flag(
+      "--reliable", o->reliable,
+      "live: for replays from any publisher (e.g. --speed max): the lossless reader profiles "
+      "(tadds.imu.reliable.reader, tadds.nav.lossless.reader) and SIMU data waits for the MINS as long as it takes "
+      "(--mins-wait 1e6); the publishers must offer reliable writers");
   sub->add_flag("--exit-when-done", o->exit_when_done,
                 "live: finish and exit once the MINS and SIMU publishers have gone (after data came)");
   sub->add_option("--duration", o->duration_s, "live: finish and exit after this many seconds (0: until Ctrl-C)")
@@ -146,7 +151,16 @@ void register_align(CLI::App& app, Context& ctx) {
   add_profile_option(*sub, "--qos-alignment-reader", o->dds.profiles.alignment_reader,
                      "live: AlignmentState reader (resume from the network)");
   sub->add_flag("--strict", o->strict, "Stop at the first bad input row instead of skipping it");
-  sub->callback([o, &ctx] {
+  sub->callback([o, &ctx, reliable, sub] {
+    if (o->offline && *reliable) throw CLI::ValidationError("--reliable", "is for the live mode (files lose nothing)");
+    if (o->reliable && (sub->count("--qos-imu-reader") > 0 || sub->count("--qos-nav-reader") > 0))
+      throw CLI::ValidationError("--reliable",
+                                 "chooses the reader profiles: give it or --qos-imu/nav-reader, not both");
+    if (o->reliable) {
+      o->dds.profiles.imu_reader = "tadds.imu.reliable.reader";
+      o->dds.profiles.nav_reader = "tadds.nav.lossless.reader";
+      if (!o->mins_wait_s) o->mins_wait_s = 1e6;
+    }
     if (!o->offline) {
       ctx.exit_code = run_align_live(*o);
       return;

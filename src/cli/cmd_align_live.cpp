@@ -49,6 +49,8 @@ class AlignLive {
       spdlog::info("align: sensor N is accepted only from a writer authenticated as simu-N (DDS-Security)");
     }
     dds::AlignmentNode node(part, cfg_);
+    spdlog::info("align: {}", qos.discovery_text(dopt.profiles.participant));
+    hint_ = no_match_hint(qos, dopt, dopt.profiles.participant);
     spdlog::info("align: domain {}, '{}' + '{}' -> '{}' (profiles {}, {}, {}), installation {}, sensors {}",
                  o_.dds.domain, o_.dds.topics.nav, o_.dds.topics.imu, o_.dds.topics.alignment,
                  o_.dds.profiles.nav_reader, o_.dds.profiles.imu_reader, o_.dds.profiles.alignment_writer, inst_.source,
@@ -62,6 +64,9 @@ class AlignLive {
   }
 
  private:
+  std::string hint_;  ///< what to check when nothing matches (no_match_hint)
+  bool warned_silent_ = false;
+
   std::string state_path(std::uint32_t id) const {
     return (std::filesystem::path(o_.out_dir) / fmt::format("align_{}.csv", id)).string();
   }
@@ -144,6 +149,13 @@ class AlignLive {
       const auto now = std::chrono::steady_clock::now();
       if (o_.duration_s > 0.0 && now - t0 >= std::chrono::duration<double>(o_.duration_s)) return "duration reached";
       if (o_.exit_when_done && node.publishers_gone()) return "publishers done";
+      if (!warned_silent_ && now - t0 >= std::chrono::seconds(10)) {
+        const auto c = node.counters();
+        if (c.imu_received == 0 && c.nav_received == 0) {
+          warned_silent_ = true;
+          spdlog::warn("align: no MINS or SIMU sample in 10 s: no publisher has matched; {}", hint_);
+        }
+      }
       if (now >= next_report) {
         next_report = now + std::chrono::seconds(2);
         for (std::uint32_t id : node.sensors()) {

@@ -35,7 +35,7 @@ namespace ddl = tadds::dds::latency;
 namespace lat = tadds::latency;
 namespace fs = std::filesystem;
 
-std::atomic<bool>& g_stop = stop_flag();  // set by SIGINT/SIGTERM (signals.hpp) or the exit timer
+std::atomic<bool>& g_latency_stop = stop_flag();  // set by SIGINT/SIGTERM (signals.hpp) or the exit timer
 
 struct MatrixOptions {
   DdsOptions dds;
@@ -144,7 +144,8 @@ ddl::Handoff parse_handoff(const std::string& s) {
 
 ddl::Matrix make_matrix(const MatrixOptions& o, const std::string& default_prefix) {
   ddl::Matrix m;
-  m.qos_file = fs::absolute(dds::QosProfiles::resolve_path(o.dds.qos_file)).string();
+  for (const auto& f : o.dds.qos_files) m.qos_files.push_back(fs::absolute(f).string());
+  m.discovery = dds::Discovery{o.dds.peers, o.dds.discovery_servers};
   m.domain = o.dds.domain;
   for (const auto& t : o.transports) m.transports.push_back(ddl::parse_transport_spec(t));
   for (const auto& t : o.types) m.types.push_back(ddl::parse_type_spec(t));
@@ -197,10 +198,15 @@ ddl::PingSettings make_ping_settings(const PingOptions& o) {
 
 std::vector<std::string> matrix_args(const ddl::Matrix& m, const MatrixOptions& o) {
   auto join = [](const std::vector<std::string>& v) { return fmt::format("{}", fmt::join(v, ",")); };
-  std::vector<std::string> a = {"--qos-file",     m.qos_file,         "--domain",    std::to_string(m.domain),
-                                "--transports",   join(o.transports), "--types",     join(o.types),
-                                "--qos",          join(o.qos),        "--baselines", join(o.baselines),
+  std::vector<std::string> a = {"--domain",       std::to_string(m.domain),
+                                "--transports",   join(o.transports),
+                                "--types",        join(o.types),
+                                "--qos",          join(o.qos),
+                                "--baselines",    join(o.baselines),
                                 "--topic-prefix", m.topic_prefix};
+  for (const auto& f : m.qos_files) a.insert(a.end(), {"--qos-file", f});
+  for (const auto& p : m.discovery.peers) a.insert(a.end(), {"--peers", p});
+  for (const auto& sv : m.discovery.servers) a.insert(a.end(), {"--discovery-server", sv});
   if (m.security) a.insert(a.end(), {"--security", m.security->dir, "--identity", m.security->name});
   return a;
 }
@@ -258,7 +264,7 @@ int run_local(const MatrixOptions& mo, PingOptions po) {
              po.duration_s > 0 ? fmt::format("{} s", po.duration_s) : fmt::format("{} samples", po.samples), s.rounds,
              s.plan.warmup, peer ? fmt::format("pid {}", peer->pid()) : std::string("none (in-process only)"));
   std::cout.flush();
-  ddl::PingRun run = ddl::run_ping(m, s, &g_stop, std::cerr);
+  ddl::PingRun run = ddl::run_ping(m, s, &g_latency_stop, std::cerr);
   if (peer) {
     const std::string ended = peer->stop();
     run.environment["echo_peer"] = {{"pid", peer->pid()}, {"ended", ended}, {"killed", peer->was_killed()}};
@@ -274,7 +280,7 @@ int run_ping_only(const MatrixOptions& mo, const PingOptions& po) {
   ddl::PingSettings s = make_ping_settings(po);
   fmt::print("tadds latency ping: {} mode, UDP echo at {}, topic prefix {}\n", lat::to_string(s.plan.mode), s.udp_peer,
              m.topic_prefix);
-  ddl::PingRun run = ddl::run_ping(m, s, &g_stop, std::cerr);
+  ddl::PingRun run = ddl::run_ping(m, s, &g_latency_stop, std::cerr);
   run.environment["command"] = "tadds latency ping";
   run.environment["echo_peer"] = {{"udp_peer", s.udp_peer}, {"same_host", s.same_host}};
   return report(run, po);
@@ -295,10 +301,10 @@ int run_pong(const MatrixOptions& mo, const PongOptions& po) {
       const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(po.exit_after_s);
       while (!done.load() && std::chrono::steady_clock::now() < end)
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      g_stop = true;
+      g_latency_stop = true;
     });
   try {
-    ddl::serve_pong(m, s, g_stop, std::cerr);
+    ddl::serve_pong(m, s, g_latency_stop, std::cerr);
   } catch (...) {
     done = true;
     if (timer.joinable()) timer.join();

@@ -21,6 +21,7 @@
 
 #include "commands.hpp"
 #include "dds_options.hpp"
+#include "dds_security.hpp"
 #include "signals.hpp"
 #include "supervisor.hpp"
 #include "tadds/config/installation.hpp"
@@ -73,7 +74,7 @@ class PipelineRun {
     sopt.simu_truth = false;
     sopt.imu_ideal = false;
     const sim::SimResult r = sim::simulate(sc_, 1, sopt);
-    const auto qos = dds::QosProfiles::load(o_.dds.qos_file);
+    const auto qos = load_qos(o_.dds);
     dds::Participant part(qos, o_.dds.profiles.participant, o_.dds.domain);
     dds::Reader<tadds::AlignmentState> reader(
         part, o_.dds.topics.alignment, o_.dds.profiles.alignment_reader,

@@ -33,6 +33,9 @@ int run_mins(const MinsOptions& o) {
   }
   DdsOptions dopt = o.dds;
   const auto qos = load_role_profiles(dopt, "mins");
+  PublishOptions popt = o.pub;
+  popt.no_match_hint = no_match_hint(qos, dopt, dopt.profiles.participant);
+  spdlog::info("mins: {}", qos.discovery_text(dopt.profiles.participant));
   dds::Participant p(qos, dopt.profiles.participant, dopt.domain, log_security_events("mins"));
   dds::MinsPublisher pub(p, o.dds.topics.nav, o.dds.profiles.nav_writer, o.source_id,
                          [](const dds::EndpointEvent& e) { spdlog::info("{}", e.message); });
@@ -40,7 +43,7 @@ int run_mins(const MinsOptions& o) {
                o.replay.empty() ? "scenario " + (o.scenario.path.empty() ? "built-in" : o.scenario.path) : o.replay,
                o.dds.profiles.nav_writer, o.pub.speed);
   const auto r = publish_stream(
-      pub, o.pub, "mins",
+      pub, popt, "mins",
       [&]() -> std::optional<core::NavSample> {
         if (in) return in->next();
         if (k < sim.size()) return sim[k++];

@@ -25,6 +25,7 @@
 #include "align_common.hpp"
 #include "commands.hpp"
 #include "dds_options.hpp"
+#include "dds_security.hpp"
 #include "signals.hpp"
 #include "tadds/core/error.hpp"
 #include "tadds/dds/convert.hpp"
@@ -223,7 +224,7 @@ int run_record(const RecordOptions& o) {
   std::thread writer([&] { rec.run(); });
   std::atomic<bool> any{false};
   ScopedStopSignals signals;
-  const auto qos = dds::QosProfiles::load(o.dds.qos_file);
+  const auto qos = load_qos(o.dds);
   const char* why = "stopped by signal";
   {
     dds::Participant part(qos, o.dds.profiles.participant, o.dds.domain);

@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "dds_options.hpp"
+#include "dds_security.hpp"
 #include "tadds/core/error.hpp"
 #include "tadds/dds/participant.hpp"
 
@@ -90,7 +91,7 @@ int run_selftest(const SelftestOptions& o) {
   if (!o.dds.security_dir.empty() || !o.dds.identity.empty())
     throw Error(
         "selftest: --security is not supported (its topics are made per process, and no permissions name them)");
-  const auto qos = dds::QosProfiles::load(o.dds.qos_file);
+  const auto qos = load_qos(o.dds);
   fmt::print("tadds selftest: QoS file {}, participant profile '{}', domain {}\n", qos.path(),
              o.dds.profiles.participant, o.dds.domain);
   dds::Participant p(qos, o.dds.profiles.participant, o.dds.domain);

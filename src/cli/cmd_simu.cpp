@@ -70,6 +70,9 @@ int run_simu(const SimuOptions& o) {
   }
   DdsOptions dopt = o.dds;
   const auto qos = load_role_profiles(dopt, "simu");
+  PublishOptions popt = o.pub;
+  popt.no_match_hint = no_match_hint(qos, dopt, dopt.profiles.participant);
+  spdlog::info("simu: {}", qos.discovery_text(dopt.profiles.participant));
   dds::Participant p(qos, dopt.profiles.participant, dopt.domain, log_security_events("simu"));
   SimuSet set;
   for (std::uint32_t id : ids) {
@@ -82,7 +85,7 @@ int run_simu(const SimuOptions& o) {
                o.replay.empty() ? "scenario " + (o.scenario.path.empty() ? "built-in" : o.scenario.path) : o.replay,
                o.dds.profiles.imu_writer, o.pub.speed);
   const auto r = publish_stream(
-      set, o.pub, fmt::format("simu {}", idtext),
+      set, popt, fmt::format("simu {}", idtext),
       [&]() -> std::optional<TaggedImu> {
         if (in) {
           auto s = in->next();

@@ -3,8 +3,16 @@
 namespace tadds::cli {
 
 void add_qos_file_and_domain(CLI::App& sub, DdsOptions& opts) {
-  sub.add_option("--qos-file", opts.qos_file,
-                 "Fast DDS XML profiles file (default: $FASTRTPS_DEFAULT_PROFILES_FILE, else qos/tadds_qos.xml)");
+  sub.add_option("--qos-file", opts.qos_files,
+                 "Fast DDS XML profiles file added to the project's (qos/tadds_qos.xml, or "
+                 "$FASTRTPS_DEFAULT_PROFILES_FILE); repeatable; its profiles need names of their own");
+  sub.add_option("--peers", opts.peers,
+                 "initial peers ADDR[:PORT],...: discovery sent to these hosts instead of multicast (docs/lab.md)")
+      ->delimiter(',');
+  sub.add_option("--discovery-server", opts.discovery_servers,
+                 "ADDR:PORT,...: discover through Fast DDS discovery servers (fast-discovery-server -i 0 -l ADDR -p "
+                 "PORT), server id = position")
+      ->delimiter(',');
   sub.add_option("--domain", opts.domain, "DDS domain id")->check(CLI::Range(0, 232))->capture_default_str();
   sub.add_option("--security", opts.security_dir,
                  "DDS-Security: directory made by scripts/security-init.sh (CAs, governance, one directory per "
@@ -35,7 +43,9 @@ std::vector<std::string> dds_args(const DdsOptions& opts) {
                                 "--imu-topic",       opts.topics.imu,
                                 "--nav-topic",       opts.topics.nav,
                                 "--alignment-topic", opts.topics.alignment};
-  if (!opts.qos_file.empty()) a.insert(a.end(), {"--qos-file", opts.qos_file});
+  for (const auto& f : opts.qos_files) a.insert(a.end(), {"--qos-file", f});
+  for (const auto& p : opts.peers) a.insert(a.end(), {"--peers", p});
+  for (const auto& sv : opts.discovery_servers) a.insert(a.end(), {"--discovery-server", sv});
   if (!opts.security_dir.empty()) a.insert(a.end(), {"--security", opts.security_dir});
   return a;
 }

@@ -44,11 +44,38 @@ dds::SecurityIdentity identity_of(const DdsOptions& opts, const std::string& who
 
 }  // namespace
 
+dds::QosProfiles load_qos(const DdsOptions& opts) {
+  const dds::Discovery d{opts.peers, opts.discovery_servers};
+  validate(d, "--peers / --discovery-server");
+  auto q = dds::QosProfiles::load();
+  for (const auto& f : opts.qos_files) q = q.with(f);
+  q.set_discovery(d);
+  return q;
+}
+
+std::string no_match_hint(const dds::QosProfiles& q, const DdsOptions& opts, const std::string& profile) {
+  std::string how = q.discovery_text(profile);
+  std::string check;
+  if (!opts.peers.empty())
+    check = "that each peer address is a host running a role, reachable by UDP";
+  else if (!opts.discovery_servers.empty())
+    check = "that fast-discovery-server runs at that address and port, reachable by UDP, with the same server id";
+  else
+    check =
+        "that multicast passes between the hosts (lab switches often block it: then --peers ADDR,... or "
+        "--discovery-server ADDR:PORT, docs/lab.md), that the participant profile leaves the host (the default "
+        "tadds.participant.loopback does not; tadds.participant.udp does)";
+  return fmt::format(
+      "discovery: {}, domain {}; check {}, and that every role uses the same domain, topic names "
+      "and a participant profile that discovers the same way",
+      how, opts.domain, check);
+}
+
 dds::QosProfiles load_profiles(const DdsOptions& opts, const std::string& tool) {
   if (opts.security_dir.empty() && !opts.identity.empty())
     throw Error(fmt::format("{}: --identity {} needs --security DIR (the directory of scripts/security-init.sh)", tool,
                             opts.identity));
-  auto q = dds::QosProfiles::load(opts.qos_file);
+  auto q = load_qos(opts);
   if (!opts.security_dir.empty()) q.set_security(identity_of(opts, tool));
   return q;
 }

@@ -14,6 +14,14 @@ namespace tadds::cli {
 /// With --security, a role's default participant profile (loopback only: SHM + UDPv4 127.0.0.1).
 inline constexpr const char* kSecureParticipantProfile = "tadds.participant.secure";
 
+/// The profiles a command uses: the project's file (FASTRTPS_DEFAULT_PROFILES_FILE if set), every
+/// --qos-file added in order, and the discovery of --peers / --discovery-server.
+dds::QosProfiles load_qos(const DdsOptions& opts);
+
+/// What to check when `who` matched nothing: the discovery mode of participant `profile`, the
+/// domain, and the options that change them.
+std::string no_match_hint(const dds::QosProfiles& q, const DdsOptions& opts, const std::string& profile);
+
 /// The QoS profiles of --qos-file for a role with one participant. With --security DIR --identity
 /// NAME: the identity is attached (QosProfiles::set_security), the participant profile defaults to
 /// tadds.participant.secure (opts.profiles.participant is set), must enable DDS-Security, and every

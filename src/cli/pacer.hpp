@@ -22,6 +22,7 @@ class Pacer {
           std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
       started_ = true;
       start_pending_ = true;
+      common_start_ = true;
       t0_ = 0;
       wall0_ = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                                       std::chrono::duration<double>(start_at_unix_s - now_unix));
@@ -49,12 +50,21 @@ class Pacer {
     }
     return std::chrono::duration<double>(now - due).count();
   }
+  /// How long ago the sample stamped `stamp_ns` was due [s] (<= 0: not yet), without waiting.
+  /// Only with a common start time and a speed (else 0: nothing is ever overdue).
+  double overdue_s(core::TimeNs stamp_ns) const {
+    if (speed_ <= 0.0 || !common_start_) return 0.0;
+    const auto due = wall0_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                  std::chrono::duration<double>(core::ns_to_s(stamp_ns - t0_) / speed_));
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - due).count();
+  }
   double speed() const { return speed_; }
 
  private:
   double speed_;
   bool started_ = false;
   bool start_pending_ = false;  ///< flat out with a start time: wait for it once
+  bool common_start_ = false;   ///< a common start time was given
   core::TimeNs t0_ = 0;
   std::chrono::steady_clock::time_point wall0_;
 };

@@ -24,6 +24,8 @@ struct PublishOptions {
   std::uint64_t drop_seed = 1;
   double linger_s = 5.0;         ///< max wait for reliable acknowledgments at the end
   double start_at_unix_s = 0.0;  ///< > 0: stamp S is due at this UNIX time + S / speed (see pacer.hpp)
+  bool skip_past = false;        ///< with start_at: samples already due at start are not sent (a restart)
+  std::string no_match_hint;     ///< appended to the error when no reader matched (no_match_hint())
 };
 
 /// Samples written flat out (--speed max) between waits for the readers' acknowledgments.
@@ -32,6 +34,7 @@ inline constexpr std::uint64_t kFlatOutBatch = 256;
 struct PublishReport {
   std::uint64_t published = 0;
   std::uint64_t dropped = 0;
+  std::uint64_t skipped = 0;  ///< already due when this publisher started (skip_past)
   std::uint64_t failed = 0;
   double max_late_s = 0.0;
 };
@@ -46,7 +49,8 @@ PublishReport publish_stream(Publisher& pub, const PublishOptions& o, const std:
     spdlog::info("{}: waiting for {} reader(s)", what, o.wait_readers);
     if (!pub.writer().wait_for_readers(o.wait_readers,
                                        std::chrono::milliseconds(static_cast<long>(o.wait_timeout_s * 1000))))
-      throw Error(fmt::format("{}: {} reader(s) did not match within {} s", what, o.wait_readers, o.wait_timeout_s));
+      throw Error(fmt::format("{}: {} reader(s) did not match within {} s{}{}", what, o.wait_readers, o.wait_timeout_s,
+                              o.no_match_hint.empty() ? "" : "; ", o.no_match_hint));
   }
   Pacer pacer(parse_speed(o.speed), o.start_at_unix_s);
   std::mt19937_64 rng(o.drop_seed);
@@ -54,6 +58,12 @@ PublishReport publish_stream(Publisher& pub, const PublishOptions& o, const std:
   while (!stop_requested()) {
     auto s = next();
     if (!s) break;
+    // A publisher restarted on the common time line joins it where it is now, as a restarted
+    // sensor would, instead of sending the past in a burst.
+    if (o.skip_past && pacer.overdue_s(stamp(*s)) > 0.05) {
+      ++r.skipped;
+      continue;
+    }
     r.max_late_s = std::max(r.max_late_s, pacer.wait_for(stamp(*s)));
     if (o.drop_percent > 0.0 && u(rng) < o.drop_percent) {
       ++r.dropped;
@@ -71,8 +81,11 @@ PublishReport publish_stream(Publisher& pub, const PublishOptions& o, const std:
   }
   if (!pub.writer().wait_for_acknowledgments(std::chrono::milliseconds(static_cast<long>(o.linger_s * 1000))))
     spdlog::warn("{}: not every reader acknowledged within {} s", what, o.linger_s);
-  spdlog::info("{}: published {}, dropped {} (on purpose), failed {}, max lateness {:.1f} ms{}", what, r.published,
-               r.dropped, r.failed, r.max_late_s * 1e3, stop_requested() ? " (stopped by signal)" : "");
+  spdlog::info(
+      "{}: published {}, dropped {} (on purpose), skipped {} (past at start), failed {}, max lateness {:.1f} "
+      "ms{}",
+      what, r.published, r.dropped, r.skipped, r.failed, r.max_late_s * 1e3,
+      stop_requested() ? " (stopped by signal)" : "");
   return r;
 }
 
@@ -90,6 +103,9 @@ inline void add_publish_options(CLI::App& sub, PublishOptions& o) {
                  "common start: the sample stamped S [s] is due at this UNIX time [s] + S / speed (several "
                  "publishers in step)")
       ->check(CLI::NonNegativeNumber);
+  sub.add_flag("--skip-past", o.skip_past,
+               "with --start-at: do not send the samples already due when this process starts (a restarted "
+               "publisher joins the common time line where it is now)");
   sub.add_option("--linger", o.linger_s, "seconds to wait at the end for reliable readers to acknowledge")
       ->capture_default_str();
 }

@@ -192,7 +192,7 @@ void AlignmentNode::Impl::start() {
           any_sample_ = true;
           enqueue(ImuItem{from_msg(m), m.sensor_id(), info.instance_handle, info.publication_handle, steady_ns()});
         },
-        [this](const EndpointEvent& e) { on_event(e, true); });
+        [this](const EndpointEvent& e) { on_event(e, true); }, sensor_filter_expression(cfg_.sensor_ids));
     // The node's own IMU deadline only where Fast DDS has none and the stream is a live one.
     const fdds::DataReaderQos q = imu_reader_->get()->get_qos();
     node_deadline_ = cfg_.imu_deadline_periods > 0.0 && q.deadline().period == eprosima::fastrtps::c_TimeInfinite &&
@@ -620,6 +620,19 @@ std::int32_t AlignmentNode::imu_writers() const {
 std::int32_t AlignmentNode::nav_writers() const {
   return impl_->nav_reader_ ? impl_->nav_reader_->matched() : 0;
 }
+std::string sensor_filter_expression(std::vector<std::uint32_t> ids) {
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  std::vector<std::string> terms;
+  for (std::size_t i = 0; i < ids.size();) {
+    std::size_t j = i;
+    while (j + 1 < ids.size() && ids[j + 1] == ids[j] + 1) ++j;
+    terms.push_back(j == i ? fmt::format("{}", ids[i]) : fmt::format("{}-{}", ids[i], ids[j]));
+    i = j + 1;
+  }
+  return fmt::format("{}", fmt::join(terms, ","));
+}
+
 Participant& AlignmentNode::participant() {
   return *impl_->participant_;
 }

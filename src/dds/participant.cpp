@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "security_monitor.hpp"
+#include "sensor_filter.hpp"
 #include "tadds/core/error.hpp"
 
 namespace tadds::dds {
@@ -78,6 +79,11 @@ Participant::Participant(fdds::DomainParticipant* application_participant, QosPr
 }
 
 void Participant::create_pub_sub() {
+  // The sensor_id filter (sensor_filter.hpp) on every tadds participant: its writers then filter
+  // for remote readers that use it.
+  if (participant_->lookup_content_filter_factory(detail::kSensorFilterClass) == nullptr)
+    participant_->register_content_filter_factory(detail::kSensorFilterClass,
+                                                  &detail::SensorIdFilterFactory::instance());
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   if (publisher_ == nullptr) throw Error("cannot create a publisher");
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
@@ -104,8 +110,10 @@ void Participant::teardown() noexcept {
       subscriber_->delete_contained_entities();
       participant_->delete_subscriber(subscriber_);
     }
+    for (auto* t : own_filtered_) participant_->delete_contentfilteredtopic(t);
     for (auto* t : own_topics_) participant_->delete_topic(t);
   }
+  own_filtered_.clear();
   own_topics_.clear();
   publisher_ = nullptr;
   subscriber_ = nullptr;
@@ -166,6 +174,19 @@ fdds::Topic* Participant::topic_impl(const std::string& name, fdds::TypeSupport 
   return topic;
 }
 
+fdds::TopicDescription* Participant::filtered_topic(fdds::Topic* topic, const std::string& expression) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  // One name per filter and topic: readers with the same filter share it.
+  const std::string name = fmt::format("{}_filtered_{:x}", topic->get_name(), std::hash<std::string>{}(expression));
+  if (auto* desc = participant_->lookup_topicdescription(name)) return desc;
+  auto* cft = participant_->create_contentfilteredtopic(name, topic, expression, {}, detail::kSensorFilterClass);
+  if (cft == nullptr)
+    throw Error(fmt::format("topic '{}': cannot create the sensor_id filter '{}' (ids and ranges, e.g. 1-3,5)",
+                            topic->get_name(), expression));
+  own_filtered_.push_back(cft);
+  return cft;
+}
+
 fdds::DataWriter* Participant::create_writer(fdds::Topic* topic, const std::string& profile,
                                              fdds::DataWriterListener* listener) {
   profiles_.require(ProfileKind::data_writer, profile);
@@ -181,7 +202,7 @@ fdds::DataWriter* Participant::create_writer(fdds::Topic* topic, const std::stri
   return w;
 }
 
-fdds::DataReader* Participant::create_reader(fdds::Topic* topic, const std::string& profile,
+fdds::DataReader* Participant::create_reader(fdds::TopicDescription* topic, const std::string& profile,
                                              fdds::DataReaderListener* listener) {
   profiles_.require(ProfileKind::data_reader, profile);
   fdds::DataReaderQos qos;

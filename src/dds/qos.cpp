@@ -1,8 +1,12 @@
 #include "tadds/dds/qos.hpp"
 
+#include <arpa/inet.h>
 #include <fmt/format.h>
 #include <tinyxml2.h>
 
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/common/Locator.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <filesystem>
@@ -130,6 +134,13 @@ QosProfiles QosProfiles::with(const std::string& extra_path) const {
   for (const std::string& p : paths_)
     if (p == extra_path) return q;
   const auto more = index_profiles(extra_path);
+  for (const auto& [kind, names] : more)
+    for (const auto& n : names)
+      if (has(kind, n))
+        throw Error(
+            fmt::format("{}: {} profile '{}' is already defined by {}: an added file may only add profiles "
+                        "(give yours a name of its own and choose it by that name)",
+                        extra_path, to_string(kind), n, files_text()));
   load_into_fast_dds(extra_path);
   q.paths_.push_back(extra_path);
   for (const auto& [kind, names] : more) q.names_[kind].insert(q.names_[kind].end(), names.begin(), names.end());
@@ -167,7 +178,101 @@ fdds::DomainParticipantQos QosProfiles::participant_qos(const std::string& name)
       ReturnCode_t::RETCODE_OK)
     throw Error(fmt::format("{}: Fast DDS has no participant profile '{}' loaded", files_text(), name));
   if (security_ && security_enabled(qos)) add_security_files(qos, *security_, name);
+  apply_discovery(qos, name);
   return qos;
+}
+
+namespace {
+
+struct Endpoint {
+  std::string address;
+  std::uint32_t port = 0;  ///< 0: the well-known ports
+};
+
+/// "a.b.c.d" or "a.b.c.d:port"; nullopt when malformed.
+std::optional<Endpoint> parse_endpoint(const std::string& text, bool port_required) {
+  Endpoint e;
+  const auto colon = text.find(':');
+  e.address = text.substr(0, colon);
+  in_addr a{};
+  if (::inet_pton(AF_INET, e.address.c_str(), &a) != 1) return std::nullopt;
+  if (colon == std::string::npos) return port_required ? std::nullopt : std::optional<Endpoint>(e);
+  const std::string p = text.substr(colon + 1);
+  if (p.empty() || p.size() > 5 || p.find_first_not_of("0123456789") != std::string::npos) return std::nullopt;
+  const unsigned long v = std::stoul(p);
+  if (v == 0 || v > 65535) return std::nullopt;
+  e.port = static_cast<std::uint32_t>(v);
+  return e;
+}
+
+eprosima::fastrtps::rtps::Locator_t udp_locator(const Endpoint& e) {
+  eprosima::fastrtps::rtps::Locator_t loc;
+  loc.kind = LOCATOR_KIND_UDPv4;
+  eprosima::fastrtps::rtps::IPLocator::setIPv4(loc, e.address);
+  loc.port = e.port;
+  return loc;
+}
+
+}  // namespace
+
+void validate(const Discovery& d, const std::string& what) {
+  if (!d.peers.empty() && !d.servers.empty())
+    throw Error(
+        fmt::format("{}: initial peers and discovery servers are two ways to discover: give one of them", what));
+  for (const auto& p : d.peers)
+    if (!parse_endpoint(p, false))
+      throw Error(fmt::format("{}: peer '{}' is not an IPv4 address (a.b.c.d) or address:port", what, p));
+  for (const auto& sv : d.servers)
+    if (!parse_endpoint(sv, true))
+      throw Error(fmt::format("{}: discovery server '{}' is not IPv4 address:port (e.g. 10.0.0.1:11811)", what, sv));
+}
+
+void QosProfiles::apply_discovery(fdds::DomainParticipantQos& qos, const std::string& name) const {
+  if (discovery_.empty()) return;
+  validate(discovery_, "participant profile '" + name + "'");
+  auto& b = qos.wire_protocol().builtin;
+  if (!discovery_.peers.empty()) {
+    if (!b.initialPeersList.empty())
+      throw Error(
+          fmt::format("{}: participant profile '{}' has its own initial peers list: give --peers or that "
+                      "profile, not both",
+                      files_text(), name));
+    for (const auto& p : discovery_.peers) b.initialPeersList.push_back(udp_locator(*parse_endpoint(p, false)));
+    return;
+  }
+  auto& dc = b.discovery_config;
+  if (dc.discoveryProtocol != eprosima::fastrtps::rtps::DiscoveryProtocol::SIMPLE)
+    throw Error(
+        fmt::format("{}: participant profile '{}' does not use simple discovery: it cannot be made a "
+                    "discovery-server client by --discovery-server",
+                    files_text(), name));
+  dc.discoveryProtocol = eprosima::fastrtps::rtps::DiscoveryProtocol::CLIENT;
+  for (std::size_t i = 0; i < discovery_.servers.size(); ++i) {
+    eprosima::fastrtps::rtps::RemoteServerAttributes server;
+    eprosima::fastdds::rtps::get_server_client_default_guidPrefix(static_cast<int>(i), server.guidPrefix);
+    server.metatrafficUnicastLocatorList.push_back(udp_locator(*parse_endpoint(discovery_.servers[i], true)));
+    dc.m_DiscoveryServers.push_back(server);
+  }
+}
+
+std::string QosProfiles::discovery_text(const std::string& name) const {
+  if (!discovery_.peers.empty())
+    return fmt::format("initial peers {} (--peers) on participant profile '{}'", fmt::join(discovery_.peers, ", "),
+                       name);
+  if (!discovery_.servers.empty())
+    return fmt::format("discovery-server client of {} (--discovery-server) on participant profile '{}'",
+                       fmt::join(discovery_.servers, ", "), name);
+  fdds::DomainParticipantQos qos;
+  if (fdds::DomainParticipantFactory::get_instance()->get_participant_qos_from_profile(name, qos) ==
+      ReturnCode_t::RETCODE_OK) {
+    const auto& b = qos.wire_protocol().builtin;
+    if (b.discovery_config.discoveryProtocol == eprosima::fastrtps::rtps::DiscoveryProtocol::CLIENT)
+      return fmt::format("discovery-server client (participant profile '{}')", name);
+    if (!b.initialPeersList.empty()) return fmt::format("initial peers of participant profile '{}'", name);
+  }
+  if (const char* env = std::getenv("ROS_DISCOVERY_SERVER"); env != nullptr && *env != '\0')
+    return fmt::format("discovery-server client of {} (ROS_DISCOVERY_SERVER) on participant profile '{}'", env, name);
+  return fmt::format("multicast SPDP (participant profile '{}')", name);
 }
 
 const char* policy_name(fdds::QosPolicyId_t id) {

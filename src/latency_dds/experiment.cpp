@@ -30,6 +30,14 @@ std::string latency_qos_file() {
 namespace lat = tadds::latency;
 
 namespace {
+
+/// The project's profiles, the latency sets, then the matrix's own files; its discovery.
+QosProfiles matrix_profiles(const Matrix& m) {
+  auto q = QosProfiles::load().with(latency_qos_file());
+  for (const auto& f : m.qos_files) q = q.with(f);
+  q.set_discovery(m.discovery);
+  return q;
+}
 /// Security events of the secure cases' participants go to the tool's log (one line each).
 SecurityEventCallback security_log(std::ostream& log, const char* side) {
   auto mu = std::make_shared<std::mutex>();
@@ -284,13 +292,13 @@ PingRun run_ping(const Matrix& m, const PingSettings& s, const std::atomic<bool>
   PingRun run;
   run.environment = lat::host_environment();
   run.environment.update(middleware_environment());
-  run.environment["qos_file"] = m.qos_file;
+  run.environment["qos_files"] = fmt::format("{}", fmt::join(m.qos_files, ","));
   run.environment["domain"] = m.domain;
   if (m.security) run.environment["security"] = {{"dir", m.security->dir}, {"identity", m.security->name}};
   run.settings = plan_json(s);
   run.settings["topic_prefix"] = m.topic_prefix;
 
-  auto qos = QosProfiles::load(m.qos_file).with(latency_qos_file());
+  auto qos = matrix_profiles(m);
   if (m.security) qos.set_security(*m.security);
   // Participants: one per transport for the ping side, one more for in-process echoes.
   std::map<std::string, std::unique_ptr<Participant>> ping_p, echo_p;
@@ -424,7 +432,7 @@ PingRun run_ping(const Matrix& m, const PingSettings& s, const std::atomic<bool>
 
 void serve_pong(const Matrix& m, const PongSettings& s, const std::atomic<bool>& stop, std::ostream& log) {
   m.validate();
-  auto qos = QosProfiles::load(m.qos_file).with(latency_qos_file());
+  auto qos = matrix_profiles(m);
   if (m.security) qos.set_security(*m.security);
   std::map<std::string, std::unique_ptr<Participant>> parts;
   for (const auto& t : m.transports)

@@ -22,16 +22,21 @@ struct Cmd {
   std::string out;  // stdout and stderr
 };
 
-/// Runs `tadds ARGS` (through the shell) and returns its exit code and output.
-inline Cmd run_tadds(const std::string& args) {
+/// Runs a shell command line and returns its exit code and output (stdout and stderr).
+inline Cmd run_cmd(const std::string& line) {
   Cmd c;
-  FILE* p = popen((std::string(TADDS_CLI) + " " + args + " 2>&1").c_str(), "r");
+  FILE* p = popen((line + " 2>&1").c_str(), "r");
   if (!p) return c;
   char buf[4096];
   while (std::fgets(buf, sizeof buf, p)) c.out += buf;
   const int st = pclose(p);
   c.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   return c;
+}
+
+/// Runs `tadds ARGS` (through the shell) and returns its exit code and output.
+inline Cmd run_tadds(const std::string& args) {
+  return run_cmd(std::string(TADDS_CLI) + " " + args);
 }
 
 /// A fresh directory of this test process (ctest runs the tests as parallel processes).

@@ -283,6 +283,22 @@ TEST(CliAlign, BadArgumentsAndMissingFilesAreNamed) {
   const Cmd typo = run("align --duration 0.1 --installation " + (files().dir / "nope.yaml").string());
   EXPECT_EQ(typo.rc, 1);
   EXPECT_NE(typo.out.find("nope.yaml: cannot open installation file"), std::string::npos) << typo.out;
+  // Sensor id ranges: each id is checked against the installation; a bad range is named.
+  const Cmd range = run("align --sensor-id 1-3 --duration 0.1" + inst);
+  EXPECT_EQ(range.rc, 1) << range.out;
+  EXPECT_NE(range.out.find("no station with sensor_id 2"), std::string::npos) << range.out;
+  for (const std::string bad : {"3-1", "x", "1-", "-2"}) {
+    const Cmd r = run("align --sensor-id " + bad + " --duration 0.1" + inst);
+    EXPECT_NE(r.rc, 0) << bad;
+    EXPECT_NE(r.out.find("--sensor-id"), std::string::npos) << bad << ": " << r.out;
+  }
+  // --reliable is for the live mode, and chooses the reader profiles itself.
+  const Cmd rel = run("align --reliable --offline --mins a --simu b --out c" + inst);
+  EXPECT_NE(rel.rc, 0);
+  EXPECT_NE(rel.out.find("--reliable"), std::string::npos) << rel.out;
+  const Cmd rel2 = run("align --reliable --qos-imu-reader tadds.imu.reader --duration 0.1" + inst);
+  EXPECT_NE(rel2.rc, 0);
+  EXPECT_NE(rel2.out.find("not both"), std::string::npos) << rel2.out;
 }
 
 TEST(CliMonteCarlo, SameBytesWhateverTheThreadCountAndPlotsDrawn) {

@@ -280,6 +280,57 @@ TEST(AlignmentNode, ReliableRunEqualsOfflinePipeline) {
   EXPECT_EQ(node.node->counters().deadline_missed, 0u);
 }
 
+TEST(AlignmentNode, TwoNodesShareTheSimusAndEachReceivesOnlyItsOwnSensors) {
+  // Sensors 1..3 on the network; one node aligns {1, 3}, the other {2}: through the content filter
+  // each takes exactly its own sensors' samples (nothing of the others is delivered, so none is
+  // counted as unknown), and each result equals its station aligned offline.
+  const sim::Scenario sc = scenario_with(3);
+  const sim::SimResult r = sim::simulate(sc, 11);
+  const auto t = topics();
+  Node a(t, rd(kImuRel), rd(kNavLossless), inst_of(sc, 1e6), {1, 3});
+  Node b(t, rd(kImuRel), rd(kNavLossless), inst_of(sc, 1e6), {2});
+  Publishers pub(t, w(kNavLossless), w(kImuRel), {1, 2, 3});
+  for (auto& [id, p] : pub.simu) ASSERT_TRUE(p->writer().wait_for_readers(2, 10s));
+  ASSERT_TRUE(pub.mins.writer().wait_for_readers(2, 10s));
+  PublishPlan plan;
+  plan.speed = 100.0;
+  publish(pub, r, plan);
+  const std::uint64_t n = r.simu[0].imu.size();
+  wait_all_taken(*a.node, 2 * n, r.mins.size());
+  wait_all_taken(*b.node, n, r.mins.size());
+  ASSERT_TRUE(a.node->wait_idle(10s));
+  ASSERT_TRUE(b.node->wait_idle(10s));
+  a.node->finish();
+  b.node->finish();
+  EXPECT_EQ(a.node->counters().imu_received, 2 * n);
+  EXPECT_EQ(b.node->counters().imu_received, n);
+  EXPECT_EQ(a.node->counters().unknown_sensor, 0u);
+  EXPECT_EQ(b.node->counters().unknown_sensor, 0u);
+  EXPECT_EQ(a.node->sensors(), (std::vector<std::uint32_t>{1, 3}));
+  EXPECT_EQ(b.node->sensors(), (std::vector<std::uint32_t>{2}));
+  for (std::uint32_t id : {1u, 2u, 3u}) {
+    const auto e = (id == 2 ? b : a).node->latest(id);
+    ASSERT_TRUE(e.has_value()) << id;
+    const auto ref = offline(r, id - 1, config_of(sc, id, 1e6));
+    EXPECT_NEAR((e->zeta_rad - ref.zeta_rad).norm(), 0.0, 1e-9) << id;
+  }
+}
+
+TEST(AlignmentNode, SensorFilterExpressionGroupsRuns) {
+  EXPECT_EQ(dds::sensor_filter_expression({}), "");
+  EXPECT_EQ(dds::sensor_filter_expression({7}), "7");
+  EXPECT_EQ(dds::sensor_filter_expression({5, 1, 2, 3, 9, 10, 3}), "1-3,5,9-10");
+  // A filter that is not ids and ranges is refused, naming it.
+  dds::Participant p(dds::QosProfiles::load(test::source_qos_file()), "tadds.participant.loopback",
+                     test::test_domain_id());
+  auto* t = p.topic<tadds::ImuSample>(test::unique_topic("tadds/imu"));
+  for (const char* bad : {"3-1", "x", "1,,2"}) {
+    const std::string e = test::error_of([&] { p.filtered_topic(t, bad); });
+    EXPECT_NE(e.find("cannot create the sensor_id filter '" + std::string(bad) + "'"), std::string::npos) << e;
+  }
+  EXPECT_NE(p.filtered_topic(t, "1-3,5"), nullptr);
+}
+
 TEST(AlignmentNode, ThreeSimusAlignToTheirOwnTruth) {
   const sim::Scenario sc = scenario_with(3);
   const sim::SimResult r = sim::simulate(sc, 11);
@@ -360,7 +411,8 @@ TEST(AlignmentNode, BadSamplesAreCountedAndSkippedFilterUnharmed) {
   const auto cfg = config_of(run.sc, 1, 1e6);
   const auto ref = offline(run.r, 0, cfg);
   const auto t = topics();
-  Node node(t, rd(kImuRel), rd(kNavLossless), inst_of(run.sc, 1e6), {1});
+  Node node(t, rd(kImuRel), rd(kNavLossless),
+            inst_of(run.sc, 1e6));  // every station: 99 is unknown to the installation
   Publishers pub(t, w(kNavLossless), w(kImuRel), {1, 99});
   ASSERT_TRUE(pub.mins.writer().wait_for_readers(1, 10s));
   ASSERT_TRUE(pub.simu[1]->writer().wait_for_readers(1, 10s));

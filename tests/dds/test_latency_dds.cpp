@@ -78,7 +78,6 @@ class LatencyDds : public ::testing::Test {
   ddl::Matrix matrix(std::vector<std::string> transports, std::vector<std::string> types,
                      std::vector<std::string> sets) {
     ddl::Matrix m;
-    m.qos_file = test::source_qos_file();
     m.domain = test::test_domain_id();
     for (const auto& t : transports) m.transports.push_back(ddl::parse_transport_spec(t));
     for (const auto& t : types) m.types.push_back(ddl::parse_type_spec(t));

@@ -160,4 +160,101 @@ TEST(QosProfiles, FastddsDefaultProfilesFileIsHonoured) {
   EXPECT_NE(r.out.find("no participant profile named 'lab.custom'"), std::string::npos) << r.out;
 }
 
+TEST(QosProfiles, AnAddedFileAddsProfilesAndMayNotRedefineOne) {
+  const std::string addon = tmp_path("addon_profiles.xml");
+  std::ofstream(addon)
+      << "<?xml version=\"1.0\"?>\n<dds xmlns=\"http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles\">"
+         "<profiles><participant profile_name=\"lab.addon\"><rtps><name>addon</name></rtps>"
+         "</participant></profiles></dds>\n";
+  const auto q = dds::QosProfiles::load(test::source_qos_file()).with(addon);
+  EXPECT_TRUE(q.has(dds::ProfileKind::participant, "lab.addon"));
+  EXPECT_TRUE(q.has(dds::ProfileKind::participant, "tadds.participant.loopback"));
+  EXPECT_EQ(q.paths().size(), 2u);
+  const std::string dup = tmp_path("dup_profiles.xml");
+  std::ofstream(dup) << "<?xml version=\"1.0\"?>\n<dds xmlns=\"http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles\">"
+                        "<profiles><participant profile_name=\"tadds.participant.udp\"><rtps/></participant>"
+                        "</profiles></dds>\n";
+  const std::string e = error_of([&] { (void)dds::QosProfiles::load(test::source_qos_file()).with(dup); });
+  EXPECT_NE(e.find(dup), std::string::npos) << e;
+  EXPECT_NE(e.find("participant profile 'tadds.participant.udp' is already defined"), std::string::npos) << e;
+}
+
+TEST(QosProfiles, InitialPeersAndDiscoveryServersGoIntoTheParticipantQos) {
+  auto q = dds::QosProfiles::load(test::source_qos_file());
+  dds::Discovery d;
+  d.peers = {"10.0.0.2", "10.0.0.3:7412"};
+  q.set_discovery(d);
+  auto pq = q.participant_qos("tadds.participant.udp");
+  const auto& peers = pq.wire_protocol().builtin.initialPeersList;
+  ASSERT_EQ(peers.size(), 2u);
+  std::vector<std::uint32_t> ports;
+  for (const auto& l : peers) ports.push_back(l.port);
+  EXPECT_EQ(ports, (std::vector<std::uint32_t>{0u, 7412u}));  // 0: the well-known ports
+  EXPECT_NE(q.discovery_text("tadds.participant.udp").find("initial peers 10.0.0.2, 10.0.0.3:7412"), std::string::npos);
+  d = {};
+  d.servers = {"10.0.0.1:11811"};
+  q.set_discovery(d);
+  pq = q.participant_qos("tadds.participant.udp");
+  const auto& dc = pq.wire_protocol().builtin.discovery_config;
+  EXPECT_EQ(dc.discoveryProtocol, eprosima::fastrtps::rtps::DiscoveryProtocol::CLIENT);
+  ASSERT_EQ(dc.m_DiscoveryServers.size(), 1u);
+  EXPECT_EQ(dc.m_DiscoveryServers.front().metatrafficUnicastLocatorList.begin()->port, 11811u);
+  EXPECT_NE(q.discovery_text("tadds.participant.udp").find("discovery-server client of 10.0.0.1:11811"),
+            std::string::npos);
+  // Without either: what the profile does.
+  q.set_discovery({});
+  EXPECT_NE(q.discovery_text("tadds.participant.udp").find("multicast SPDP"), std::string::npos);
+}
+
+TEST(QosProfiles, BadPeerAndServerAddressesAreNamed) {
+  dds::Discovery d;
+  d.peers = {"10.0.0.300"};
+  EXPECT_NE(error_of([&] { dds::validate(d, "--peers"); }).find("peer '10.0.0.300' is not an IPv4 address"),
+            std::string::npos);
+  d.peers = {"10.0.0.1:99999"};
+  EXPECT_NE(error_of([&] { dds::validate(d, "--peers"); }).find("'10.0.0.1:99999'"), std::string::npos);
+  d = {};
+  d.servers = {"10.0.0.1"};
+  EXPECT_NE(error_of([&] { dds::validate(d, "--discovery-server"); }).find("is not IPv4 address:port"),
+            std::string::npos);
+  d.peers = {"10.0.0.2"};
+  EXPECT_NE(error_of([&] { dds::validate(d, "x"); }).find("give one of them"), std::string::npos);
+}
+
+TEST(QosProfiles, PublisherThatMatchesNothingSaysHowItDiscoveredAndWhatToCheck) {
+  const std::string cli = TADDS_CLI;
+  const std::string domain = std::to_string(test::test_domain_id());
+  auto r = run(cli + " mins --wait-readers 1 --wait-timeout 1 --nav-topic nomatch/" + domain + " --domain " + domain);
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("did not match within 1 s; discovery: multicast SPDP (participant profile "
+                       "'tadds.participant.loopback'), domain " +
+                       domain),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("--peers"), std::string::npos) << r.out;
+  r = run(cli + " mins --wait-readers 1 --wait-timeout 1 --peers 127.0.0.1 --nav-topic nomatch/" + domain +
+          " --domain " + domain);
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("discovery: initial peers 127.0.0.1 (--peers)"), std::string::npos) << r.out;
+  r = run(cli + " mins --peers 10.1.2 --domain " + domain);
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("peer '10.1.2' is not an IPv4 address"), std::string::npos) << r.out;
+}
+
+TEST(QosProfiles, RolesWithInitialPeersOnLoopbackMatch) {
+  // A MINS and an echo as two processes, both announcing themselves to 127.0.0.1 (initial peers).
+  const std::string cli = TADDS_CLI;
+  const std::string domain = std::to_string(test::test_domain_id());
+  const std::string topic = "peers/nav_" + std::to_string(::getpid());
+  const std::string log = tmp_path("peers_echo.log");
+  const auto r =
+      run("{ (" + cli + " echo " + topic + " --type nav --count 5 --timeout 30 --peers 127.0.0.1 --domain " + domain +
+          " > " + log + " 2>&1 & echo $! > " + log + ".pid); " + cli +
+          " mins --wait-readers 1 --wait-timeout 30 --speed 20 --peers 127.0.0.1 --nav-topic " + topic + " --domain " +
+          domain + "; wait $(cat " + log + ".pid) 2>/dev/null; sleep 0.5; cat " + log + "; }");
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("initial peers 127.0.0.1 (--peers)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("nav source=1 seq="), std::string::npos) << r.out;
+}
+
 }  // namespace tadds

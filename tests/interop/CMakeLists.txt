@@ -8,6 +8,9 @@ idlc_generate(TARGET tadds_cyclone_types DEFAULT_EXTENSIBILITY final FILES
 enable_language(C)
 add_executable(cyclone_echo cyclone_echo.c)
 target_link_libraries(cyclone_echo PRIVATE tadds_cyclone_types CycloneDDS::ddsc)
+# The lab's mixed-vendor monitor host (scripts/lab.sh --monitor).
+add_executable(cyclone_monitor cyclone_monitor.c)
+target_link_libraries(cyclone_monitor PRIVATE tadds_cyclone_types CycloneDDS::ddsc m)
 
 tadds_add_test(NAME test_interop_cyclone SOURCES test_interop_cyclone.cpp LIBS tadds_dds LABELS dds-interop)
 target_compile_definitions(test_interop_cyclone PRIVATE

@@ -20,8 +20,8 @@
 //   - first sample: the Aligner is created from the installation's station (config::aligner_config;
 //     from a warm-start prior if one is given, or resumed, see below) and given the recent MINS
 //     history, so a sensor that starts after the MINS aligns at once; a sensor_id the installation
-//     does not have (or that sensor_ids leaves out) is unknown: its samples are counted
-//     (unknown_sensor), logged once, and skipped;
+//     does not have is unknown: its samples are counted (unknown_sensor), logged once, and
+//     skipped; those sensor_ids leaves out are not delivered at all (a content filter);
 //   - resume: a restarted node loses nothing it had published. A sensor's first sample resumes from
 //     the newest earlier state of that sensor (resume_states, e.g. the node's own state files, or
 //     an AlignmentState read from the network at start) if that state is at most resume_max_age_s
@@ -68,12 +68,19 @@ class DomainParticipant;
 
 namespace tadds::dds {
 
+/// The sensor_id filter of the IMU reader for `ids` (Participant::filtered_topic): "3", runs of
+/// consecutive ids as "1-32", joined by commas; "" for an empty list (no filter).
+std::string sensor_filter_expression(std::vector<std::uint32_t> ids);
+
 struct AlignmentNodeConfig {
   TopicNames topics;
   ProfileNames profiles;
   /// What the filter knows: the MINS and the SIMU stations (config/installation.hpp).
   config::Installation installation;
-  /// The stations aligned here (empty: every station of the installation).
+  /// The stations aligned here (empty: every station of the installation). When given, the IMU
+  /// reader is on a content-filtered topic of these sensor ids (sensor_filter_expression), so
+  /// several nodes can share the SIMUs of one aircraft and each receives only its own IMU data
+  /// (Fast DDS filters on the writer's side for remote readers).
   std::vector<std::uint32_t> sensor_ids;
   /// Per sensor, a start from an earlier estimate instead of the installation's tolerances
   /// (config::warm_start_prior of a calibration file).

@@ -28,6 +28,7 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <functional>
@@ -113,8 +114,14 @@ class Participant {
     return topic_impl(name, fdds::TypeSupport(new typename TypeSupportOf<T>::type()));
   }
 
+  /// A view of `topic` (ImuSample or AlignmentState) filtered on sensor_id: `expression` lists ids
+  /// and ranges ("1-3,5"). A reader on it gets only those sensors' samples, and tadds writers
+  /// filter for it on their side, so the others' samples do not cross the network.
+  fdds::TopicDescription* filtered_topic(fdds::Topic* topic, const std::string& expression);
+
   fdds::DataWriter* create_writer(fdds::Topic* topic, const std::string& profile, fdds::DataWriterListener* listener);
-  fdds::DataReader* create_reader(fdds::Topic* topic, const std::string& profile, fdds::DataReaderListener* listener);
+  fdds::DataReader* create_reader(fdds::TopicDescription* topic, const std::string& profile,
+                                  fdds::DataReaderListener* listener);
   void delete_writer(fdds::DataWriter* writer);
   void delete_reader(fdds::DataReader* reader);
 
@@ -131,6 +138,7 @@ class Participant {
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
   std::vector<fdds::Topic*> own_topics_;
+  std::vector<fdds::ContentFilteredTopic*> own_filtered_;  // deleted before the topics
   std::mutex mutex_;
 };
 
@@ -221,11 +229,14 @@ class Reader : private detail::ReaderListenerBase {
  public:
   using SampleCallback = std::function<void(const T&, const fdds::SampleInfo&)>;
 
+  /// `filter`: a content filter expression on the topic ("" = every sample; see filtered_topic).
   Reader(Participant& p, const std::string& topic, const std::string& profile, SampleCallback on_sample,
-         EventCallback on_event = {})
+         EventCallback on_event = {}, const std::string& filter = {})
       : detail::ReaderListenerBase(topic, std::move(on_event)), participant_(p), on_sample_(std::move(on_sample)) {
     observe_matches(p.match_observer(topic));
-    reader_ = p.create_reader(p.topic<T>(topic), profile, this);
+    fdds::Topic* t = p.topic<T>(topic);
+    reader_ = p.create_reader(filter.empty() ? static_cast<fdds::TopicDescription*>(t) : p.filtered_topic(t, filter),
+                              profile, this);
   }
   ~Reader() { participant_.delete_reader(reader_); }
   Reader(const Reader&) = delete;

@@ -5,8 +5,14 @@
 // (as Fast DDS users expect); else tadds_qos.xml of this build's source tree, else of the
 // installation: <dir of the executable>/../share/tadds/qos (a relocated installation works),
 // else <prefix>/share/tadds/qos as configured. More files can add profiles (with()), e.g. the
-// latency tool's own. A missing file, malformed XML (with its line) or an unknown profile name
-// throws tadds::Error naming the file(s) and the profile.
+// latency tool's own or a lab's peer list; a profile name defined twice is an error. A missing
+// file, malformed XML (with its line) or an unknown profile name throws tadds::Error naming the
+// file(s) and the profile.
+//
+// Discovery for networks without multicast (set_discovery, from --peers / --discovery-server):
+// the participant profile keeps its transports and gets either initial peers (SPDP sent to those
+// addresses instead of the multicast group) or the role of a client of Fast DDS discovery servers.
+// Like the security files, this is the user's explicit option, and the log says so.
 // Fast DDS keeps loaded profiles process-wide, so loading the same file twice is a no-op here.
 
 #include <fastdds/dds/core/policy/QosPolicies.hpp>
@@ -23,6 +29,19 @@ namespace tadds::dds {
 
 enum class ProfileKind { participant, data_writer, data_reader, topic };
 const char* to_string(ProfileKind kind);
+
+/// How participants find each other (docs/lab.md).
+struct Discovery {
+  /// Initial peers: "ADDR" (IPv4; the well-known SPDP ports of participant ids 0..3 of the
+  /// domain) or "ADDR:PORT" (exactly that port).
+  std::vector<std::string> peers;
+  /// Discovery servers "ADDR:PORT", server id = position (as `fast-discovery-server -i ID`).
+  std::vector<std::string> servers;
+  bool empty() const { return peers.empty() && servers.empty(); }
+};
+
+/// Throws tadds::Error naming `what` (an option) when an address of `d` is not IPv4[:port].
+void validate(const Discovery& d, const std::string& what);
 
 class QosProfiles {
  public:
@@ -54,15 +73,24 @@ class QosProfiles {
   /// names such a file is an error then, and profiles without security stay as they are.
   eprosima::fastdds::dds::DomainParticipantQos participant_qos(const std::string& name) const;
 
+  /// Initial peers or discovery servers for every participant profile (the explicit option).
+  void set_discovery(Discovery d) { discovery_ = std::move(d); }
+  const Discovery& discovery() const { return discovery_; }
+  /// One line: how participant profile `name` discovers ("multicast SPDP (...)", "initial peers
+  /// ...", "discovery server ..."), for logs and for the hint of a failed match.
+  std::string discovery_text(const std::string& name) const;
+
   /// The DDS-Security identity whose files the secure participant profiles get.
   void set_security(SecurityIdentity id) { security_ = std::move(id); }
   const std::optional<SecurityIdentity>& security() const { return security_; }
 
  private:
   static void load_into_fast_dds(const std::string& path);
+  void apply_discovery(eprosima::fastdds::dds::DomainParticipantQos& qos, const std::string& name) const;
   std::string files_text() const;
   std::vector<std::string> paths_;
   std::optional<SecurityIdentity> security_;
+  Discovery discovery_;
   std::map<ProfileKind, std::vector<std::string>> names_;
 };
 

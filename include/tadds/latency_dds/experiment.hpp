@@ -51,7 +51,8 @@ inline constexpr const char* kPlainReliable = "tadds.latency.reliable";
 inline constexpr const char* kPlainBestEffort = "tadds.latency.best_effort";
 
 struct Matrix {
-  std::string qos_file;  ///< resolved path (both sides must load the same profiles)
+  std::vector<std::string> qos_files;  ///< added to the project's profiles (both sides load the same)
+  Discovery discovery;                 ///< initial peers or discovery servers (both sides)
   int domain = 0;
   std::vector<TransportSpec> transports;
   std::vector<TypeSpec> types;
