@@ -67,7 +67,7 @@ int run_simulate(const SimulateArgs& a) {
   {
     io::NavCsvWriter w(path("truth.csv"), {comments[0], "aircraft (MINS frame a) truth, error-free"});
     const std::vector<sim::TruthSample> tr = a.truth_rate_hz > 0.0 ? r.aircraft_truth(a.truth_rate_hz) : r.truth;
-    for (std::size_t k = 0; k < tr.size(); ++k) w.write(io::nav_sample_of(tr[k], k));
+    for (std::size_t k = 0; k < tr.size(); ++k) w.write(sim::nav_of(tr[k], k));
     w.close();
   }
   io::write_nav_csv(path("mins_nav.csv"), r.mins, {comments[0], "MINS navigation output"});

@@ -76,6 +76,7 @@ struct AlignmentNode::Impl {
   void handle(const FinishItem&);
   bool aligned_here(std::uint32_t id) const;
   void check_node_deadlines(std::int64_t now_ns);
+  void check_silent_writers();
   bool writer_allowed(const ImuItem& m);
   Sensor* sensor(std::uint32_t id, core::TimeNs first_ns);
   void new_aligner(std::uint32_t id, Sensor& s, core::TimeNs first_ns, bool may_resume);
@@ -97,6 +98,9 @@ struct AlignmentNode::Impl {
   std::map<std::uint32_t, pipeline::AlignmentEstimate> latest_;
   std::map<std::uint32_t, pipeline::AlignerCounters> aligner_counters_;
   std::atomic<bool> any_sample_{false};
+  std::int64_t next_silent_check_ns_ = 0;   ///< worker only
+  std::atomic<bool> readers_ready_{false};  ///< the constructor has made every reader
+  std::mutex silent_mutex_;                 ///< check_silent_writers against the destructor
   std::atomic<bool> node_deadline_{false};  ///< the node supervises the IMU deadline (see config)
 
   // Worker-thread state.
@@ -197,6 +201,7 @@ void AlignmentNode::Impl::start() {
     const fdds::DataReaderQos q = imu_reader_->get()->get_qos();
     node_deadline_ = cfg_.imu_deadline_periods > 0.0 && q.deadline().period == eprosima::fastrtps::c_TimeInfinite &&
                      q.reliability().kind == fdds::BEST_EFFORT_RELIABILITY_QOS;
+    readers_ready_ = true;  // the worker may look at the readers from now on
   } catch (...) {
     {
       std::lock_guard<std::mutex> lk(mutex_);
@@ -214,6 +219,10 @@ void AlignmentNode::Impl::start() {
 
 AlignmentNode::Impl::~Impl() {
   // Readers first: no new samples; then the worker drains what is queued; then the writer.
+  {
+    std::lock_guard<std::mutex> lk(silent_mutex_);  // not while the worker looks at them
+    readers_ready_ = false;
+  }
   imu_reader_.reset();
   nav_reader_.reset();
   state_reader_.reset();
@@ -242,13 +251,18 @@ void AlignmentNode::Impl::worker() {
   std::unique_lock<std::mutex> lk(mutex_);
   const auto ready = [&] { return stop_ || !queue_.empty(); };
   for (;;) {
-    // Idle: sleep until a sample comes or, with the node's IMU deadline, until the earliest one.
-    if (node_deadline_ && next_deadline_check_ns_ != INT64_MAX) {
-      cv_.wait_until(lk, std::chrono::steady_clock::time_point(std::chrono::nanoseconds(next_deadline_check_ns_)),
-                     ready);
-    } else {
-      cv_.wait(lk, ready);
+    // Idle: sleep until a sample comes or, with the node's IMU deadline, until the earliest one;
+    // at least once a second for the silent-writer check.
+    const std::int64_t now = steady_ns();
+    if (now >= next_silent_check_ns_) {
+      next_silent_check_ns_ = now + 1'000'000'000;
+      lk.unlock();
+      check_silent_writers();
+      lk.lock();
     }
+    std::int64_t wake = next_silent_check_ns_;
+    if (node_deadline_ && next_deadline_check_ns_ != INT64_MAX) wake = std::min(wake, next_deadline_check_ns_);
+    cv_.wait_until(lk, std::chrono::steady_clock::time_point(std::chrono::nanoseconds(wake)), ready);
     if (queue_.empty()) {
       if (stop_) return;
       if (node_deadline_) {
@@ -281,6 +295,40 @@ bool AlignmentNode::wait_idle(std::chrono::milliseconds timeout) {
 void AlignmentNode::finish() {
   impl_->enqueue(Impl::FinishItem{});
   impl_->wait_idle(std::chrono::hours(24));
+}
+
+namespace {
+/// "eProsima Fast DDS" etc. from the vendor id Fast DDS participants put first in their GUID
+/// prefix; other vendors build the prefix their own way: named by it.
+std::string writer_origin(const fdds::InstanceHandle_t& h) {
+  eprosima::fastrtps::rtps::GUID_t g;
+  eprosima::fastrtps::rtps::iHandle2GUID(g, h);
+  const auto& v = g.guidPrefix.value;
+  if (v[0] == 0x01 && v[1] == 0x0f) return fmt::format("a Fast DDS writer ({})", fmt::streamed(g));
+  return fmt::format("writer {} (not Fast DDS, or a prefix of another form)", fmt::streamed(g));
+}
+}  // namespace
+
+void AlignmentNode::Impl::check_silent_writers() {
+  std::lock_guard<std::mutex> guard(silent_mutex_);
+  if (!readers_ready_) return;
+  constexpr auto kSilent = std::chrono::seconds(5);
+  const auto report = [&](const std::string& topic, const std::vector<fdds::InstanceHandle_t>& hs) {
+    for (const auto& h : hs) {
+      {
+        std::lock_guard<std::mutex> lk(mutex_);
+        ++counters_.silent_writers;
+      }
+      log(pipeline::LogLevel::kWarn,
+          fmt::format("topic '{}': {} matched 5 s ago and has delivered no sample this reader could read: a writer "
+                      "that offers only the XCDR2 data representation (e.g. Cyclone DDS with @appendable or "
+                      "@mutable types) or another type layout under the same name; tadds reads XCDR1, final "
+                      "extensibility (idl/)",
+                      topic, writer_origin(h)));
+    }
+  };
+  if (imu_reader_) report(cfg_.topics.imu, imu_reader_->silent_writers(kSilent));
+  if (nav_reader_) report(cfg_.topics.nav, nav_reader_->silent_writers(kSilent));
 }
 
 void AlignmentNode::Impl::log(pipeline::LogLevel level, const std::string& msg) const {

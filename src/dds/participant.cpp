@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <thread>
 
@@ -284,12 +286,45 @@ void ReaderListenerBase::emit(EndpointEvent e) {
 void ReaderListenerBase::on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) {
   matched_ = s.current_count;
   const bool up = s.current_count_change > 0;
+  {
+    std::lock_guard<std::mutex> lk(writers_mutex_);
+    const auto it = std::find_if(writers_.begin(), writers_.end(),
+                                 [&](const WriterSeen& w) { return w.handle == s.last_publication_handle; });
+    if (up && it == writers_.end()) {
+      writers_.push_back({s.last_publication_handle, std::chrono::steady_clock::now()});
+      ++undelivered_;
+    } else if (!up && it != writers_.end()) {
+      if (!it->delivered) --undelivered_;
+      writers_.erase(it);
+    }
+  }
   if (observer_) observer_(s.last_publication_handle, up);
   emit({up ? EndpointEvent::Kind::matched : EndpointEvent::Kind::unmatched,
         topic_,
         s.current_count,
         {},
         fmt::format("topic '{}': reader {} a writer ({} matched)", topic_, up ? "matched" : "lost", s.current_count)});
+}
+
+void ReaderListenerBase::mark_delivered(const fdds::InstanceHandle_t& writer) {
+  std::lock_guard<std::mutex> lk(writers_mutex_);
+  for (auto& w : writers_)
+    if (w.handle == writer && !w.delivered) {
+      w.delivered = true;
+      --undelivered_;
+    }
+}
+
+std::vector<fdds::InstanceHandle_t> ReaderListenerBase::silent_writers(std::chrono::steady_clock::duration min_age) {
+  std::vector<fdds::InstanceHandle_t> out;
+  const auto now = std::chrono::steady_clock::now();
+  std::lock_guard<std::mutex> lk(writers_mutex_);
+  for (auto& w : writers_)
+    if (!w.delivered && !w.reported && now - w.matched_at >= min_age) {
+      w.reported = true;
+      out.push_back(w.handle);
+    }
+  return out;
 }
 
 void ReaderListenerBase::on_requested_deadline_missed(fdds::DataReader*, const fdds::RequestedDeadlineMissedStatus& s) {

@@ -131,19 +131,4 @@ std::vector<sim::SimuTruthSample> read_simu_truth_csv(const std::string& path) {
   return out;
 }
 
-core::NavSample nav_sample_of(const sim::TruthSample& t, std::uint64_t seq) {
-  core::NavSample n;
-  n.stamp_ns = t.stamp_ns;
-  n.lat_rad = t.lat_rad;
-  n.lon_rad = t.lon_rad;
-  n.h_m = t.h_m;
-  n.vel_n_mps = t.vel_n_mps;
-  n.q_an = t.q_bn;
-  n.omega_ia_a_radps = t.omega_ib_b_radps;
-  n.f_a_mps2 = t.f_b_mps2;
-  n.seq = seq;
-  n.validity = core::kNavValidAll;
-  return n;
-}
-
 }  // namespace tadds::io

@@ -337,20 +337,6 @@ double quantise(double v, double q, double& residual) {
   return out;
 }
 
-core::NavSample nav_of(const TruthSample& t) {
-  core::NavSample n;
-  n.stamp_ns = t.stamp_ns;
-  n.lat_rad = t.lat_rad;
-  n.lon_rad = t.lon_rad;
-  n.h_m = t.h_m;
-  n.vel_n_mps = t.vel_n_mps;
-  n.q_an = t.q_bn;
-  n.omega_ia_a_radps = t.omega_ib_b_radps;
-  n.f_a_mps2 = t.f_b_mps2;
-  n.validity = core::kNavValidAll;
-  return n;
-}
-
 void run_simu(const Trajectory& traj, const SimuModel& m, std::uint64_t seed, const SimOptions& opt, SimuStream& out) {
   const SimuSpec& spec = m.spec;
   out.spec = spec;

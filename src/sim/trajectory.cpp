@@ -364,6 +364,21 @@ Trajectory::Kinematics Trajectory::kinematics(double t) const {
   return k;
 }
 
+core::NavSample nav_of(const TruthSample& t, std::uint64_t seq) {
+  core::NavSample n;
+  n.stamp_ns = t.stamp_ns;
+  n.seq = seq;
+  n.lat_rad = t.lat_rad;
+  n.lon_rad = t.lon_rad;
+  n.h_m = t.h_m;
+  n.vel_n_mps = t.vel_n_mps;
+  n.q_an = t.q_bn;
+  n.omega_ia_a_radps = t.omega_ib_b_radps;
+  n.f_a_mps2 = t.f_b_mps2;
+  n.validity = core::kNavValidAll;
+  return n;
+}
+
 TruthSample Trajectory::truth(const Kinematics& k, double t) const {
   TruthSample s;
   s.stamp_ns = stamp_of(t);

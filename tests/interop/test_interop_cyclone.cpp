@@ -3,10 +3,12 @@
 // field. Proves the IDL is vendor-neutral on the wire (final extensibility, XCDR1, same type names
 // and keys).
 #include <gtest/gtest.h>
+
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <atomic>
 
 #include <chrono>
 #include <cstdio>
@@ -30,7 +32,7 @@ using namespace std::chrono_literals;
 /// The Cyclone echo peer as a child process, killed if still running at the end.
 class CyclonePeer {
  public:
-  CyclonePeer(const std::string& type, const std::string& topic, int count) {
+  CyclonePeer(const std::string& type, const std::string& topic, int count, bool xcdr2 = false) {
     const std::string uri = std::string("CYCLONEDDS_URI=file://") + TADDS_CYCLONE_CONFIG;
     std::vector<std::string> env_s{uri};
     for (char** e = environ; *e != nullptr; ++e)
@@ -40,6 +42,7 @@ class CyclonePeer {
     envp.push_back(nullptr);
     std::vector<std::string> args_s{TADDS_CYCLONE_ECHO, type, topic, std::to_string(count),
                                     std::to_string(test::test_domain_id())};
+    if (xcdr2) args_s.emplace_back("xcdr2");
     std::vector<char*> argv;
     for (auto& s : args_s) argv.push_back(s.data());
     argv.push_back(nullptr);
@@ -181,6 +184,45 @@ TEST(InteropCyclone, AlignmentState) {
   // the alignment topic is the IMU one's shape, so use reliable keep-all endpoints here.
   echo_through_cyclone<tadds::AlignmentState>("alignment", dds::kAlignmentTopic, "tadds.imu.reliable.writer",
                                               "tadds.imu.reliable.reader", in);
+}
+
+TEST(InteropCyclone, AWriterOfferingOnlyXcdr2MatchesDeliversNothingAndIsReportedSilent) {
+  // Fast DDS 2.9 matches a writer that offers only XCDR2 and drops its samples without an event;
+  // the tadds reader names it once it has been matched that long without a readable sample.
+  const auto qos = dds::QosProfiles::load(test::source_qos_file());
+  dds::Participant p(qos, dds::ProfileNames{}.participant, test::test_domain_id());
+  const std::string topic = test::unique_topic(dds::kImuTopic);
+  std::atomic<int> got{0};
+  dds::Reader<tadds::ImuSample> reader(p, topic + "/echo", "tadds.imu.reliable.reader",
+                                       [&](const tadds::ImuSample&, const dds::fdds::SampleInfo&) { ++got; });
+  dds::Writer<tadds::ImuSample> writer(p, topic, "tadds.imu.reliable.writer");
+  CyclonePeer peer("imu", topic, 5, /*xcdr2=*/true);
+  ASSERT_TRUE(peer.started());
+  ASSERT_TRUE(writer.wait_for_readers(1, 20s));
+  ASSERT_TRUE(reader.wait_for_writers(1, 20s));
+  ASSERT_TRUE(peer.wait_matched());
+  EXPECT_TRUE(reader.silent_writers(std::chrono::hours(1)).empty());  // not silent for that long yet
+  for (int i = 0; i < 5; ++i) {
+    tadds::ImuSample m;
+    m.sensor_id(3);
+    m.seq(static_cast<std::uint64_t>(i));
+    m.stamp_ns(5'000'000LL * (i + 1));
+    m.interval_ns(5'000'000);
+    ASSERT_TRUE(writer.write(m));
+  }
+  std::vector<dds::fdds::InstanceHandle_t> silent;
+  ASSERT_TRUE(dds::detail::wait_until(
+      [&] {
+        auto s = reader.silent_writers(std::chrono::seconds(1));
+        silent.insert(silent.end(), s.begin(), s.end());
+        return !silent.empty();
+      },
+      20s))
+      << "the XCDR2-only writer was not reported";
+  EXPECT_EQ(peer.wait_exit(), 0);  // it read and wrote back all five
+  EXPECT_EQ(got.load(), 0);
+  EXPECT_EQ(silent.size(), 1u);
+  EXPECT_TRUE(reader.silent_writers(std::chrono::seconds(0)).empty());  // each reported once
 }
 
 }  // namespace tadds

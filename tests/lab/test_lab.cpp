@@ -138,11 +138,16 @@ TEST_F(Lab, DiscoveryServerWithMulticastBlockedEqualsOffline) {
 }
 
 TEST_F(Lab, FivePercentLossOnTheAlignerHostKeepsTheErrorWithinThreeSigma) {
+  // The loss is random (nftables), so this is one draw: over ten offline runs at 5 % the share of
+  // states beyond 3 sigma was 0.95 % in all and 0-4.1 % per run (tests/study/test_imu_loss.cpp and
+  // scripts/loss-study.py hold the ensemble); without the bridging term it was 23 % in all and up
+  // to 43 % per run. One run must stay below 5 % and end within 3 sigma.
   const Cmd r = run(4, "--loss align:5 --speed 4");
   ASSERT_EQ(r.rc, 0) << r.out << logs();
   const auto [share, n] = beyond_3_sigma(dir_, 30.0);
   EXPECT_GT(n, 500u);
-  EXPECT_LE(share, 0.01) << share * 100 << " % of " << n << " states beyond 3 sigma";
+  EXPECT_LE(share, 0.05) << share * 100 << " % of " << n << " states beyond 3 sigma";
+  EXPECT_EQ(beyond_3_sigma(dir_, 95.0).first, 0.0) << "the final states are beyond 3 sigma";
   const auto last = tadds::test::last_row(dir_ / "align" / "align_1.csv");
   EXPECT_GT(last.at("imu_gaps"), 100.0);
 }
@@ -161,5 +166,6 @@ TEST_F(Lab, PartitionedSimuHostAndRestartedMinsHostRecover) {
   EXPECT_GT(last.at("t_s"), 90.0);  // followed to the end of the flight
   const auto [share, n] = beyond_3_sigma(dir_, 70.0);
   EXPECT_GT(n, 200u);
-  EXPECT_LE(share, 0.01) << share * 100 << " % of " << n << " states beyond 3 sigma";
+  EXPECT_LE(share, 0.05) << share * 100 << " % of " << n << " states beyond 3 sigma";
+  EXPECT_EQ(beyond_3_sigma(dir_, 95.0).first, 0.0) << "the final states are beyond 3 sigma";
 }

@@ -72,18 +72,7 @@ inline RigidScene make_rigid_scene(const RigidSceneConfig& c) {
   const int n_nav = static_cast<int>(dur * c.nav_hz + 1e-9);
   for (int k = 0; k <= n_nav; ++k) {
     const double t = k / c.nav_hz;
-    const sim::TruthSample a = traj.at(t);
-    core::NavSample n;
-    n.stamp_ns = a.stamp_ns;
-    n.lat_rad = a.lat_rad;
-    n.lon_rad = a.lon_rad;
-    n.h_m = a.h_m;
-    n.vel_n_mps = a.vel_n_mps;
-    n.q_an = a.q_bn;
-    n.omega_ia_a_radps = a.omega_ib_b_radps;
-    n.f_a_mps2 = a.f_b_mps2;
-    n.seq = static_cast<std::uint64_t>(k);
-    s.nav.push_back(n);
+    s.nav.push_back(sim::nav_of(traj.at(t), static_cast<std::uint64_t>(k)));
   }
   std::mt19937_64 rng(c.seed);
   std::normal_distribution<double> g(0.0, 1.0);

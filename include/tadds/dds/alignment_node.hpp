@@ -131,6 +131,7 @@ struct AlignmentNodeCounters {
   std::uint64_t foreign_writer = 0;      ///< ImuSample samples refused: writer not authenticated as the sensor
   std::uint64_t deadline_missed = 0;     ///< deadline-missed events (IMU and MINS readers)
   std::uint64_t incompatible_qos = 0;    ///< incompatible-QoS events (any endpoint)
+  std::uint64_t silent_writers = 0;      ///< writers matched 5 s without one readable sample (logged)
   std::uint64_t samples_lost = 0;        ///< samples reported lost by the readers
   std::uint64_t samples_rejected = 0;    ///< samples rejected by the readers (resource limits)
   std::uint64_t liveliness_lost = 0;     ///< liveliness-lost events

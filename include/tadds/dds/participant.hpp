@@ -175,14 +175,32 @@ class ReaderListenerBase : public fdds::DataReaderListener {
   std::int32_t matched() const { return matched_.load(); }
   void observe_matches(MatchObserver o) { observer_ = std::move(o); }
 
+  /// Matched writers that have not delivered one valid sample for `min_age` since they matched,
+  /// each returned once: a writer whose data this reader cannot read (e.g. one offering only the
+  /// XCDR2 data representation: Fast DDS 2.9 matches it and drops its samples without a word).
+  std::vector<fdds::InstanceHandle_t> silent_writers(std::chrono::steady_clock::duration min_age);
+
  protected:
   void emit(EndpointEvent e);
+  /// Called for every valid sample; cheap once every matched writer has delivered.
+  void note_delivery(const fdds::InstanceHandle_t& writer) {
+    if (undelivered_.load(std::memory_order_relaxed) > 0) mark_delivered(writer);
+  }
   std::string topic_;
 
  private:
+  void mark_delivered(const fdds::InstanceHandle_t& writer);
   EventCallback cb_;
   MatchObserver observer_;
   std::atomic<std::int32_t> matched_{0};
+  struct WriterSeen {
+    fdds::InstanceHandle_t handle;
+    std::chrono::steady_clock::time_point matched_at;
+    bool delivered = false, reported = false;
+  };
+  std::mutex writers_mutex_;
+  std::vector<WriterSeen> writers_;
+  std::atomic<int> undelivered_{0};
 };
 
 bool wait_until(const std::function<bool()>& pred, std::chrono::milliseconds timeout);
@@ -243,6 +261,7 @@ class Reader : private detail::ReaderListenerBase {
   Reader& operator=(const Reader&) = delete;
 
   using detail::ReaderListenerBase::matched;
+  using detail::ReaderListenerBase::silent_writers;
   bool wait_for_writers(std::int32_t n, std::chrono::milliseconds timeout) const {
     return detail::wait_until([&] { return matched() >= n; }, timeout);
   }
@@ -252,7 +271,9 @@ class Reader : private detail::ReaderListenerBase {
   void on_data_available(fdds::DataReader* reader) override {
     fdds::SampleInfo info;
     while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data && on_sample_) on_sample_(sample_, info);
+      if (!info.valid_data) continue;
+      note_delivery(info.publication_handle);
+      if (on_sample_) on_sample_(sample_, info);
     }
   }
 

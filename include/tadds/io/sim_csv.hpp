@@ -29,7 +29,4 @@ void write_simu_truth_csv(const std::string& path, const sim::SimuTruthSample& i
                           const std::vector<std::string>& comments = {});
 std::vector<sim::SimuTruthSample> read_simu_truth_csv(const std::string& path);
 
-/// NavSample of an aircraft truth sample (all validity bits set).
-core::NavSample nav_sample_of(const sim::TruthSample& t, std::uint64_t seq);
-
 }  // namespace tadds::io

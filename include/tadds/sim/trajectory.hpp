@@ -88,6 +88,10 @@ struct TruthSample {
   Vec3 f_b_mps2 = Vec3::Zero();  ///< specific force, in body
 };
 
+/// An error-free navigation solution of the body of `t` (every validity bit set): what a perfect
+/// MINS would publish at that instant.
+core::NavSample nav_of(const TruthSample& t, std::uint64_t seq = 0);
+
 /// Rate and specific force only (what the increments integrate).
 struct RateForce {
   Vec3 omega_ib_b_radps = Vec3::Zero();
