@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -161,6 +162,10 @@ TEST(EndToEnd, RestartedAlignerResumesFromItsStateFiles) {
   ::kill(a1, SIGKILL);
   int st = 0;
   ::waitpid(a1, &st, 0);
+  // A killed participant leaves its shared-memory port behind; the new aligner may get the same
+  // port, which the publishers then still see as the dead one's: once in a CI run the restarted
+  // aligner matched nobody. Fast DDS's own tool removes the ports no live process holds.
+  if (std::system("fastdds shm clean > /dev/null 2>&1") != 0) std::fprintf(stderr, "fastdds shm clean failed\n");
   const double killed_at = last_row(states).at("t_s");
   const pid_t a2 = spawn(align, d / "align2.log");
   for (pid_t p : {mins, simu, a2}) {
