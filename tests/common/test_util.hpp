@@ -59,9 +59,12 @@ inline int claim_domain_id(int first, int count) {
   return first + start;  // every id held for 10 s: share one rather than fail
 }
 
-/// This process's domain id for DDS tests (100..199), the same on every call.
+/// This process's domain id for DDS tests (1..100), the same on every call. Its well-known RTPS
+/// ports (7400 + 250 * id + offsets) stay below Linux's ephemeral range (32768..60999): a port
+/// there can be taken by any process's unbound socket, and a vendor that binds its multicast port
+/// without SO_REUSEADDR (Cyclone) then fails with "address in use".
 inline int test_domain_id() {
-  static const int d = claim_domain_id(100, 100);
+  static const int d = claim_domain_id(1, 100);
   return d;
 }
 

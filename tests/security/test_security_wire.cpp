@@ -33,9 +33,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// A domain of its own range (the other tests use 100..199), so its RTPS ports are ours alone.
+/// A domain of its own range (the other tests use 1..100), so its RTPS ports are ours alone; 215..232
+/// keeps them above the ephemeral port range (up to 60999), where no other socket lands by chance.
 int wire_domain() {
-  static const int d = tadds::test::claim_domain_id(200, 30);
+  static const int d = tadds::test::claim_domain_id(215, 18);
   return d;
 }
 
