@@ -50,6 +50,10 @@ set(TADDS_INSTALL_QOS_DIR ${CMAKE_INSTALL_DATADIR}/tadds/qos)
 
 add_subdirectory(src)
 
+# The denoise tests and the figure harness bench/denoise_figures.cpp share their measurements.
+if(TADDS_BUILD_TESTS OR TADDS_BUILD_BENCHMARKS)
+  add_subdirectory(tests/denoise/measures)
+endif()
 if(TADDS_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

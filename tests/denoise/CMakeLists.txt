@@ -1,4 +1,6 @@
 # Tests of the denoise module: tadds_add_test(NAME ... SOURCES ... LIBS tadds_core LABELS denoise)
+# The measurements behind the figures live in measures/ (tadds_denoise_measures), shared with
+# bench/denoise_figures.cpp, which prints them.
 
 # Golden vectors from PyWavelets, generated at test time into the build tree (fixture
 # denoise_golden). Without /usr/bin/python3 + numpy + pywt the generator test fails (never skips),
@@ -13,12 +15,16 @@ else()
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/fail.cmake)
 endif()
 set_tests_properties(denoise_golden_generate PROPERTIES FIXTURES_SETUP denoise_golden LABELS denoise TIMEOUT 120)
-tadds_add_test(NAME test_denoise_golden SOURCES test_golden.cpp LIBS tadds_core LABELS denoise
-               PROPERTIES FIXTURES_REQUIRED denoise_golden)
-tadds_add_test(NAME test_denoise_streaming SOURCES test_streaming.cpp LIBS tadds_core LABELS denoise)
-tadds_add_test(NAME test_denoise_dwt SOURCES test_dwt.cpp LIBS tadds_core LABELS denoise)
-tadds_add_test(NAME test_denoise_cascade SOURCES test_cascade.cpp LIBS tadds_core LABELS denoise)
-tadds_add_test(NAME test_denoise_simu_bands SOURCES test_simu_bands.cpp LIBS tadds_core LABELS denoise)
+tadds_add_test(NAME test_denoise_golden SOURCES test_golden.cpp LIBS tadds_core tadds_denoise_measures
+               LABELS denoise PROPERTIES FIXTURES_REQUIRED denoise_golden)
+tadds_add_test(NAME test_denoise_streaming SOURCES test_streaming.cpp LIBS tadds_core tadds_denoise_measures
+               LABELS denoise)
+tadds_add_test(NAME test_denoise_dwt SOURCES test_dwt.cpp LIBS tadds_core tadds_denoise_measures
+               LABELS denoise)
+tadds_add_test(NAME test_denoise_cascade SOURCES test_cascade.cpp LIBS tadds_core tadds_denoise_measures
+               LABELS denoise)
+tadds_add_test(NAME test_denoise_simu_bands SOURCES test_simu_bands.cpp LIBS tadds_core tadds_denoise_measures
+               LABELS denoise)
 tadds_add_test(NAME test_denoise_alloc SOURCES test_alloc.cpp LIBS tadds_core LABELS denoise)
 tadds_add_test(NAME test_denoise_cli SOURCES test_cli.cpp LIBS tadds_core LABELS denoise-cli)
 add_dependencies(test_denoise_cli tadds)

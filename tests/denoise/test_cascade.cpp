@@ -7,6 +7,7 @@
 #include <functional>
 #include <numeric>
 
+#include "denoise_measures.hpp"
 #include "tadds/core/error.hpp"
 #include "tadds/denoise/cascade.hpp"
 #include "test_signals.hpp"
@@ -18,43 +19,11 @@ using core::ImuIncrement;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 using tadds::test::error_of;
-
-ChannelCascade stage1(int level) {
-  ChannelCascade c;
-  c.level = level;
-  c.threshold_levels = 0;
-  return c;
-}
-
-/// In-band gain of a linear cascade at f [cycles/sample]: the fitted tone of the output over the
-/// input's, averaged over two quadrature input phases so that the aliased image of the decimated
-/// transform (which lands on the tone itself at the band edge) cancels.
-std::complex<double> gain(const ChannelCascade& c, double f, std::size_t n = 16384) {
-  const Wavelet& w = daubechies(8);
-  std::complex<double> g = 0.0;
-  for (double phase : {0.0, kPi / 2}) {
-    std::vector<double> x(n);
-    for (std::size_t i = 0; i < n; ++i) x[i] = std::cos(2 * kPi * f * static_cast<double>(i) + phase);
-    const auto y = cascade_denoise(x, w, c);
-    g += test::fit_tone(y, f, 2000, n - 2000) / std::polar(1.0, phase) / 2.0;
-  }
-  return g;
-}
-
-double max_abs(const std::vector<double>& a, const std::vector<double>& b) {
-  double m = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) m = std::max(m, std::abs(a[i] - b[i]));
-  return m;
-}
-
-double rms(const std::vector<double>& a) {
-  double s = 0.0;
-  for (double v : a) s += v * v;
-  return std::sqrt(s / static_cast<double>(a.size()));
-}
+using tadds::test::max_abs_diff;
+using tadds::test::rms;
+using tadds::test::stage1;
+using tadds::test::tone_gain;
 
 }  // namespace
 
@@ -68,29 +37,22 @@ TEST(Cascade, UnitDcGain) {
         c.level = level;
         c.threshold_levels = d;
         const auto y = cascade_denoise(x, w, c, b);
-        EXPECT_LE(max_abs(y, x), 1e-12 * x[0]) << to_string(b) << " L " << level << " d " << d;
+        EXPECT_LE(max_abs_diff(y, x), 1e-12 * x[0]) << to_string(b) << " L " << level << " d " << d;
       }
     }
   }
-  EXPECT_NEAR(std::abs(gain(stage1(4), 1e-4)), 1.0, 1e-9);
+  EXPECT_NEAR(std::abs(tone_gain(stage1(4), 1e-4)), 1.0, 1e-9);
 }
 
 TEST(Cascade, Stage1EdgeIsWithin5PercentOfFsOver2PowLPlus1) {
   const double fs = 200.0;
-  for (int level = 1; level <= 5; ++level) {
-    const double edge = 1.0 / std::ldexp(1.0, level + 1);  // cycles per sample
-    const ChannelCascade c = stage1(level);
-    double lo = 0.7 * edge, hi = 1.3 * edge;
-    ASSERT_GT(std::abs(gain(c, lo)), 0.5);
-    ASSERT_LT(std::abs(gain(c, hi)), 0.5);
-    for (int it = 0; it < 24; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      (std::abs(gain(c, mid)) > 0.5 ? lo : hi) = mid;
-    }
-    const double measured = 0.5 * (lo + hi);
-    EXPECT_NEAR(measured / edge, 1.0, 0.05) << "L = " << level;
-    std::cout << "FIGURE stage-1 -6 dB edge, L = " << level << ": " << measured * fs
-              << " Hz at 200 Hz (Fs/2^(L+1) = " << edge * fs << " Hz, ratio " << measured / edge << ")\n";
+  for (const tadds::test::Stage1Edge& e : tadds::test::stage1_edges()) {
+    // The bisection's bracket: above -6 dB at 0.7 of the edge, below at 1.3.
+    ASSERT_GT(e.gain_below, 0.5) << "L = " << e.level;
+    ASSERT_LT(e.gain_above, 0.5) << "L = " << e.level;
+    EXPECT_NEAR(e.measured / e.nominal, 1.0, 0.05) << "L = " << e.level;
+    std::cout << "FIGURE stage-1 -6 dB edge, L = " << e.level << ": " << e.measured * fs
+              << " Hz at 200 Hz (Fs/2^(L+1) = " << e.nominal * fs << " Hz, ratio " << e.measured / e.nominal << ")\n";
   }
 }
 
@@ -114,30 +76,11 @@ TEST(Cascade, IntegralIsPreserved) {
   // the removed band near n (here mostly the 59 Hz vibration's velocity), not a drift: over 5 min
   // of a 1 g channel its largest value and its mean do not grow. (A DC gain off by 1e-9 would move
   // the mean by 1e-9 * 0.049 m/s * 30000 = 1.5e-6 m/s from one half to the other.)
-  const auto long_imu = test::imu_like(60000, 200.0, 22);
-  const auto x = test::channel(long_imu, 5);
-  const auto y = cascade_denoise(x, w, ChannelCascade{});
-  double s = 0.0, max1 = 0.0, max2 = 0.0, mean1 = 0.0, mean2 = 0.0;
-  std::size_t n1 = 0, n2 = 0;
-  for (std::size_t i = 0; i < x.size() - 2000; ++i) {
-    s += x[i] - y[i];
-    if (i < 2000) continue;
-    if (i < x.size() / 2) {
-      max1 = std::max(max1, std::abs(s));
-      mean1 += s;
-      ++n1;
-    } else {
-      max2 = std::max(max2, std::abs(s));
-      mean2 += s;
-      ++n2;
-    }
-  }
-  mean1 /= static_cast<double>(n1);
-  mean2 /= static_cast<double>(n2);
-  std::cout << "FIGURE integral over 5 min (accelerometer z, 1 g): max |sum(x - y)| " << max1 << " / " << max2
-            << " m/s, mean " << mean1 << " / " << mean2 << " m/s (first / second half)\n";
-  EXPECT_LT(max2, 1.5 * max1);
-  EXPECT_LT(std::abs(mean2 - mean1), 1e-6);
+  const tadds::test::RemovedIntegral r = tadds::test::removed_integral_5min();
+  std::cout << "FIGURE integral over 5 min (accelerometer z, 1 g): max |sum(x - y)| " << r.max1 << " / " << r.max2
+            << " m/s, mean " << r.mean1 << " / " << r.mean2 << " m/s (first / second half)\n";
+  EXPECT_LT(r.max2, 1.5 * r.max1);
+  EXPECT_LT(std::abs(r.mean2 - r.mean1), 1e-6);
 }
 
 TEST(Cascade, RatesAndIncrementsGiveTheSame) {
@@ -152,33 +95,18 @@ TEST(Cascade, RatesAndIncrementsGiveTheSame) {
     const auto y_inc = cascade_denoise(dv, w, c);
     auto y_rate = cascade_denoise(rate, w, c);
     for (double& v : y_rate) v *= 0.005;
-    EXPECT_LE(max_abs(y_inc, y_rate), 1e-12 * rms(dv)) << to_string(s);
+    EXPECT_LE(max_abs_diff(y_inc, y_rate), 1e-12 * rms(dv)) << to_string(s);
   }
 }
 
 TEST(Cascade, PaperTextReadingIsAlmostANoOpAndTheOverlapBandReadingIsNot) {
-  const Wavelet& w = daubechies(8);
-  const auto imu = test::imu_like(4000, 200.0, 24);
-  for (int ch : {0, 3}) {
-    const auto x = test::channel(imu, ch);
-    ChannelCascade c;
-    c.level = ch < 3 ? 3 : 4;
-    const auto y1 = cascade_denoise(x, w, stage1(c.level));
-    c.stage2 = Stage2Reading::kPaperText;
-    const auto y_paper = cascade_denoise(x, w, c);
-    c.stage2 = Stage2Reading::kOverlapBand;
-    const auto y_overlap = cascade_denoise(x, w, c);
-    const double paper = max_abs(y_paper, y1) / rms(y1), overlap = max_abs(y_overlap, y1) / rms(y1);
-    std::cout << "FIGURE stage 2 change relative to rms(stage 1), channel " << ch << ": paper-text " << paper
-              << ", overlap-band " << overlap << "\n";
-    EXPECT_LT(paper, 1e-6);
-    EXPECT_GT(overlap, 1e-2);
+  for (const tadds::test::Stage2Change& r : tadds::test::stage2_changes()) {
+    std::cout << "FIGURE stage 2 change relative to rms(stage 1), channel " << r.channel << ": paper-text " << r.paper
+              << ", overlap-band " << r.overlap << "\n";
+    EXPECT_LT(r.paper, 1e-6);
+    EXPECT_GT(r.overlap, 1e-2);
     // The literal reading's sigma comes from stage 1's own d_1: rounding noise next to the raw one.
-    ShrinkReport raw, literal;
-    wavelet_shrink(x.data(), x.size(), w, c.passes()[0], Boundary::kSymmetric, &raw);
-    c.stage2 = Stage2Reading::kPaperText;
-    wavelet_shrink(y1.data(), y1.size(), w, c.passes()[1], Boundary::kSymmetric, &literal);
-    EXPECT_LT(literal.sigma, 1e-6 * raw.sigma);
+    EXPECT_LT(r.literal_sigma, 1e-6 * r.raw_sigma);
   }
 }
 

@@ -3,8 +3,8 @@
 
 #include <cmath>
 #include <functional>
-#include <random>
 
+#include "denoise_measures.hpp"
 #include "tadds/core/error.hpp"
 #include "tadds/denoise/dwt.hpp"
 #include "tadds/denoise/wavelet.hpp"
@@ -16,18 +16,7 @@ using namespace tadds::denoise;
 namespace {
 
 using tadds::test::error_of;
-
-std::vector<double> random_signal(std::size_t n, unsigned seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> g(0.0, 1.0);
-  std::vector<double> x(n);
-  double walk = 0.0;
-  for (auto& v : x) {
-    walk += 0.1 * g(rng);
-    v = g(rng) + walk;
-  }
-  return x;
-}
+using tadds::test::random_signal;
 
 }  // namespace
 
@@ -105,22 +94,11 @@ TEST(Dwt, MaxLevelIsPyWavelets) {
 
 TEST(Dwt, PerfectReconstruction) {
   double worst = 0.0;
-  for (int n = 1; n <= 10; ++n) {
-    const Wavelet& w = daubechies(n);
-    for (std::size_t len : {1u, 2u, 3u, 7u, 16u, 33u, 100u, 257u, 1024u}) {
-      const auto x = random_signal(len, static_cast<unsigned>(len * 31 + static_cast<unsigned>(n)));
-      for (Boundary b : {Boundary::kSymmetric, Boundary::kPeriodization}) {
-        for (int level = 0; level <= dwt_max_level(len, w.length()) + 2; ++level) {
-          const auto y = waverec(wavedec(x, w, level, b), w, b);
-          ASSERT_GE(y.size(), len);
-          ASSERT_LE(y.size(), len + 1);  // odd lengths come back one longer, as in PyWavelets
-          for (std::size_t i = 0; i < len; ++i) {
-            worst = std::max(worst, std::abs(y[i] - x[i]));
-            ASSERT_NEAR(y[i], x[i], 1e-12) << w.name << " " << to_string(b) << " n " << len << " level " << level;
-          }
-        }
-      }
-    }
+  for (const tadds::test::Reconstruction& r : tadds::test::perfect_reconstruction()) {
+    ASSERT_GE(r.out_size, r.n) << r.what;
+    ASSERT_LE(r.out_size, r.n + 1) << r.what;  // odd lengths come back one longer, as in PyWavelets
+    worst = std::max(worst, r.max_error);
+    ASSERT_LE(r.max_error, 1e-12) << r.what;  // every sample (a NaN fails too)
   }
   std::cout << "FIGURE perfect reconstruction: worst |waverec(wavedec(x)) - x| = " << worst << "\n";
 }

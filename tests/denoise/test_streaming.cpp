@@ -6,6 +6,7 @@
 #include <cstring>
 #include <functional>
 
+#include "denoise_measures.hpp"
 #include "tadds/core/error.hpp"
 #include "tadds/denoise/cascade.hpp"
 #include "tadds/denoise/streaming.hpp"
@@ -18,30 +19,10 @@ using core::ImuIncrement;
 
 namespace {
 
+using tadds::test::batch_of;
 using tadds::test::error_of;
-
-/// Streams `in` in chunks of `chunk` pushes (draining `out` after each chunk), then flushes.
-std::vector<ImuIncrement> run_stream(StreamingDenoiser& d, const std::vector<ImuIncrement>& in, std::size_t chunk) {
-  std::vector<ImuIncrement> all, out;
-  for (std::size_t i = 0; i < in.size(); i += chunk) {
-    for (std::size_t j = i; j < std::min(in.size(), i + chunk); ++j) d.push(in[j], out);
-    all.insert(all.end(), out.begin(), out.end());
-    out.clear();
-  }
-  d.flush(out);
-  all.insert(all.end(), out.begin(), out.end());
-  return all;
-}
-
-double max_diff(const std::vector<ImuIncrement>& a, const std::vector<ImuIncrement>& b, std::size_t from = 0,
-                std::size_t to = SIZE_MAX) {
-  double m = 0.0;
-  for (std::size_t i = from; i < std::min({a.size(), b.size(), to}); ++i) {
-    m = std::max(m, (a[i].dtheta_b_rad - b[i].dtheta_b_rad).cwiseAbs().maxCoeff());
-    m = std::max(m, (a[i].dv_b_mps - b[i].dv_b_mps).cwiseAbs().maxCoeff());
-  }
-  return m;
-}
+using tadds::test::max_diff;
+using tadds::test::run_stream;
 
 void expect_same_meta(const std::vector<ImuIncrement>& out, const std::vector<ImuIncrement>& in) {
   ASSERT_EQ(out.size(), in.size());
@@ -55,12 +36,6 @@ void expect_same_meta(const std::vector<ImuIncrement>& out, const std::vector<Im
 
 StreamingConfig config_200hz() {
   return StreamingConfig::for_rate(200.0);
-}
-
-CascadeConfig batch_of(const StreamingConfig& s) {
-  CascadeConfig c = s.cascade;
-  c.boundary = Boundary::kSymmetric;
-  return c;
 }
 
 }  // namespace
@@ -95,19 +70,15 @@ TEST(Streaming, ExactDelayIsTheFilterBankLatency) {
 }
 
 TEST(Streaming, EqualsBatchForChunkSizes1And7And1000) {
-  const auto in = test::imu_like(6000, 200.0, 1);
-  const StreamingConfig cfg = config_200hz();
-  const auto batch = cascade_denoise(in, batch_of(cfg));
-  for (std::size_t chunk : std::vector<std::size_t>{1, 7, 1000}) {
-    StreamingDenoiser d(cfg);
-    const auto out = run_stream(d, in, chunk);
-    expect_same_meta(out, in);
+  const tadds::test::StreamVsBatch r = tadds::test::stream_vs_batch();
+  ASSERT_EQ(r.runs.size(), 3u);
+  for (const auto& run : r.runs) {
+    expect_same_meta(run.out, r.in);
     // The requirement is 1e-9 away from the record ends; the stream is the batch transform
     // itself, so it holds everywhere, ends included.
-    const double e = max_diff(out, batch);
-    EXPECT_LE(e, 1e-9) << "chunk " << chunk;
-    std::cout << "FIGURE stream vs batch (overlap-band, window sigma), chunk " << chunk << ": max |diff| = " << e
-              << "\n";
+    EXPECT_LE(run.max_diff, 1e-9) << "chunk " << run.chunk;
+    std::cout << "FIGURE stream vs batch (overlap-band, window sigma), chunk " << run.chunk
+              << ": max |diff| = " << run.max_diff << "\n";
   }
 }
 
