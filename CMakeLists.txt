@@ -4,7 +4,7 @@ project(tadds VERSION 0.1.0 DESCRIPTION "Transfer alignment over DDS" LANGUAGES 
 # ---- options ---------------------------------------------------------------------------------
 option(TADDS_WITH_DDS "Build the DDS layer (tadds_msgs, tadds_dds) and the DDS subcommands" ON)
 option(TADDS_BUILD_TESTS "Build the GoogleTest suites" ON)
-option(TADDS_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/ (figures in docs/performance.md)" OFF)
+option(TADDS_BUILD_BENCHMARKS "Build bench/: benchmarks (docs/performance.md), denoise_figures (docs/denoise.md)" OFF)
 option(TADDS_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (CI turns this on)" OFF)
 set(TADDS_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. 'address,undefined' (empty: none)")
 

@@ -1,6 +1,6 @@
 # Tests of the denoise module: tadds_add_test(NAME ... SOURCES ... LIBS tadds_core LABELS denoise)
 # The measurements behind the figures live in measures/ (tadds_denoise_measures), shared with
-# bench/denoise_figures.cpp, which prints them.
+# bench/denoise_figures.cpp, which prints them: the tests assert and print nothing.
 
 # Golden vectors from PyWavelets, generated at test time into the build tree (fixture
 # denoise_golden). Without /usr/bin/python3 + numpy + pywt the generator test fails (never skips),

@@ -45,14 +45,11 @@ TEST(Cascade, UnitDcGain) {
 }
 
 TEST(Cascade, Stage1EdgeIsWithin5PercentOfFsOver2PowLPlus1) {
-  const double fs = 200.0;
   for (const tadds::test::Stage1Edge& e : tadds::test::stage1_edges()) {
     // The bisection's bracket: above -6 dB at 0.7 of the edge, below at 1.3.
     ASSERT_GT(e.gain_below, 0.5) << "L = " << e.level;
     ASSERT_LT(e.gain_above, 0.5) << "L = " << e.level;
     EXPECT_NEAR(e.measured / e.nominal, 1.0, 0.05) << "L = " << e.level;
-    std::cout << "FIGURE stage-1 -6 dB edge, L = " << e.level << ": " << e.measured * fs
-              << " Hz at 200 Hz (Fs/2^(L+1) = " << e.nominal * fs << " Hz, ratio " << e.measured / e.nominal << ")\n";
   }
 }
 
@@ -77,8 +74,6 @@ TEST(Cascade, IntegralIsPreserved) {
   // of a 1 g channel its largest value and its mean do not grow. (A DC gain off by 1e-9 would move
   // the mean by 1e-9 * 0.049 m/s * 30000 = 1.5e-6 m/s from one half to the other.)
   const tadds::test::RemovedIntegral r = tadds::test::removed_integral_5min();
-  std::cout << "FIGURE integral over 5 min (accelerometer z, 1 g): max |sum(x - y)| " << r.max1 << " / " << r.max2
-            << " m/s, mean " << r.mean1 << " / " << r.mean2 << " m/s (first / second half)\n";
   EXPECT_LT(r.max2, 1.5 * r.max1);
   EXPECT_LT(std::abs(r.mean2 - r.mean1), 1e-6);
 }
@@ -101,8 +96,6 @@ TEST(Cascade, RatesAndIncrementsGiveTheSame) {
 
 TEST(Cascade, PaperTextReadingIsAlmostANoOpAndTheOverlapBandReadingIsNot) {
   for (const tadds::test::Stage2Change& r : tadds::test::stage2_changes()) {
-    std::cout << "FIGURE stage 2 change relative to rms(stage 1), channel " << r.channel << ": paper-text " << r.paper
-              << ", overlap-band " << r.overlap << "\n";
     EXPECT_LT(r.paper, 1e-6);
     EXPECT_GT(r.overlap, 1e-2);
     // The literal reading's sigma comes from stage 1's own d_1: rounding noise next to the raw one.

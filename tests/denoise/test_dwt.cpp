@@ -93,14 +93,11 @@ TEST(Dwt, MaxLevelIsPyWavelets) {
 }
 
 TEST(Dwt, PerfectReconstruction) {
-  double worst = 0.0;
   for (const tadds::test::Reconstruction& r : tadds::test::perfect_reconstruction()) {
     ASSERT_GE(r.out_size, r.n) << r.what;
     ASSERT_LE(r.out_size, r.n + 1) << r.what;  // odd lengths come back one longer, as in PyWavelets
-    worst = std::max(worst, r.max_error);
-    ASSERT_LE(r.max_error, 1e-12) << r.what;  // every sample (a NaN fails too)
+    ASSERT_LE(r.max_error, 1e-12) << r.what;   // every sample (a NaN fails too)
   }
-  std::cout << "FIGURE perfect reconstruction: worst |waverec(wavedec(x)) - x| = " << worst << "\n";
 }
 
 TEST(Dwt, PeriodizationIsOrthogonal) {

@@ -2,8 +2,6 @@
 // tests/denoise/pywt_golden.py into the build tree (ctest fixture denoise_golden), 1e-12 absolute.
 #include <gtest/gtest.h>
 
-#include <algorithm>
-
 #include "denoise_measures.hpp"
 #include "tadds/denoise/cascade.hpp"
 #include "tadds/denoise/dwt.hpp"
@@ -34,7 +32,6 @@ TEST(PywtGolden, FileIsCompleteAndCoversTheMatrix) {
   EXPECT_EQ(g.filters.size(), 40u);
   EXPECT_GE(g.wavedec.size(), 400u);
   EXPECT_EQ(g.cascade.size(), 64u);
-  std::cout << g.header << "\n";
 }
 
 TEST(PywtGolden, FiltersAreTheSameDoubles) {
@@ -51,37 +48,28 @@ TEST(PywtGolden, FiltersAreTheSameDoubles) {
 
 TEST(PywtGolden, WavedecAndWaverecMatch) {
   REQUIRE_GOLDEN();
-  double worst_dec = 0.0, worst_rec = 0.0;
   for (const WavedecCase& c : g.wavedec) {
     const WavedecCheck r = check_wavedec(g, c);
     ASSERT_EQ(r.band_sizes.size(), c.bands.size()) << r.what;
     for (std::size_t i = 0; i < r.band_sizes.size(); ++i) {
       ASSERT_EQ(r.band_sizes[i], c.bands[i].size()) << r.what << " band " << i;
-      worst_dec = std::max(worst_dec, r.band_errors[i]);
       EXPECT_LE(r.band_errors[i], kTol) << r.what << " band " << i;
     }
     ASSERT_EQ(r.rec_size, c.rec.size()) << r.what;  // waverec of PyWavelets' own coefficients
-    worst_rec = std::max(worst_rec, r.rec_error);
     EXPECT_LE(r.rec_error, kTol) << r.what;
   }
-  std::cout << "FIGURE golden: " << g.wavedec.size() << " wavedec cases, worst |wavedec - pywt| = " << worst_dec
-            << ", worst |waverec - pywt| = " << worst_rec << "\n";
 }
 
 TEST(PywtGolden, CascadeMatches) {
   REQUIRE_GOLDEN();
-  double worst = 0.0;
   for (const CascadeCase& c : g.cascade) {
     const CascadeCheck r = check_cascade(g, c);  // pass by pass, and the public one-call form
     ASSERT_EQ(r.y.size(), c.y.size()) << r.what;
     EXPECT_NEAR(r.sigma, c.sigma, kTol) << r.what;
     EXPECT_NEAR(r.threshold, c.t, kTol) << r.what;
-    worst = std::max(worst, r.error);
     EXPECT_LE(r.error, kTol) << r.what;
     EXPECT_EQ(r.y_one_call, r.y) << r.what;
   }
-  std::cout << "FIGURE golden: " << g.cascade.size() << " cascade cases, worst |cascade - pywt reference| = " << worst
-            << "\n";
 }
 
 TEST(PywtGolden, CascadeCasesExerciseTheThreshold) {

@@ -1,7 +1,7 @@
-// Vibration-band and motion-band figures of the streaming denoiser, on the flight/sensor
-// simulator's SIMU data (OnTheSimulatorsSimuData) and on SIMU-like synthetic data with probe tones
+// Vibration-band and motion-band tests of the streaming denoiser, on the flight/sensor simulator's
+// SIMU data (OnTheSimulatorsSimuData) and on SIMU-like synthetic data with probe tones
 // (synthetic_simu() in tests/denoise/measures/denoise_measures.hpp: tones at chosen frequencies
-// give the gain per frequency). The measurements are shared with bench/denoise_figures.cpp.
+// give the gain per frequency). bench/denoise_figures.cpp prints the figures of the same measurements.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,20 +15,10 @@ TEST(SimuBands, VibrationBandPowerFallsAndMotionTonesKeepTheirAmplitude) {
   ASSERT_EQ(r.out_size, r.in_size);
   ASSERT_EQ(r.channels.size(), 6u);
   for (const SimuLikeChannel& ch : r.channels) {
-    const int c = ch.channel;
-    const bool gyro = c < 3;
-    std::cout << "FIGURE SIMU-like " << (gyro ? "gyro" : "accel") << " axis " << c % 3
-              << ": vibration-band (20-90 Hz) error power / " << ch.vib_factor << " (" << 10 * std::log10(ch.vib_factor)
-              << " dB); error power out/in";
-    for (std::size_t b = 0; b < ch.bands.size(); ++b)
-      std::cout << " " << ch.bands[b].first << "-" << ch.bands[b].second << " Hz: " << ch.band_ratio[b];
-    std::cout << "; motion amplitude out/true";
     for (std::size_t k = 0; k < ch.tone_hz.size(); ++k) {
-      std::cout << " " << ch.tone_hz[k] << " Hz: " << ch.amp_ratio[k];
-      EXPECT_NEAR(ch.amp_ratio[k], 1.0, 0.01) << "channel " << c << " tone " << ch.tone_hz[k] << " Hz";
+      EXPECT_NEAR(ch.amp_ratio[k], 1.0, 0.01) << "channel " << ch.channel << " tone " << ch.tone_hz[k] << " Hz";
     }
-    std::cout << "\n";
-    EXPECT_GT(ch.vib_factor, 1e6) << "channel " << c;  // measured: 1e8 (gyros), 2.4e11 (accelerometers)
+    EXPECT_GT(ch.vib_factor, 1e6) << "channel " << ch.channel;  // measured: 1e8 (gyros), 2.4e11 (accelerometers)
   }
 }
 
@@ -43,14 +33,6 @@ TEST(SimuBands, OnTheSimulatorsSimuData) {
   for (const SimulatorChannel& ch : r.channels) {
     const int c = ch.channel;
     const bool gyro = c < 3;
-    std::cout << "FIGURE simulator " << (gyro ? "gyro" : "accel") << " axis " << c % 3 << ": motion gain 0-"
-              << ch.f_motion << " Hz " << ch.gain_band << " (";
-    for (const auto& sb : ch.sub)
-      std::cout << sb.lo << "-" << sb.hi << " Hz: " << sb.gain << " at " << sb.share << " of the motion power; ";
-    std::cout << "); vibration error power reduced by " << ch.vib << " (" << 10 * std::log10(ch.vib) << " dB) in "
-              << ch.vib_lo << "-" << ch.vib_hi << " Hz";
-    if (gyro) std::cout << ", by " << ch.vib_8 << " in 6-10 Hz (the 8 Hz mode, inside the gyro motion band)";
-    std::cout << "\n";
     // Measured (seed 20261216): whole band 0.9983-1.0001; 0-1 Hz within 5.3e-4; vibration reduced
     // 26-28x (gyros, 15-30 Hz) and 166-741x (accelerometers, 10-30 Hz). Above 1.5 Hz (accelerometers)
     // and 5 Hz (gyros) the gain falls (docs/denoise.md): that motion is < 0.7 % of the band's power.
@@ -71,21 +53,14 @@ TEST(SimuBands, MotionBandGainSweep) {
   const std::vector<SweepResult> sweep = motion_band_sweep();
   ASSERT_EQ(sweep.size(), 8u);  // four configurations, gyro and accelerometer
   for (const SweepResult& k : sweep) {
-    const bool gyro = k.gyro;
     ASSERT_LT(k.config, 4u);
-    std::cout << "FIGURE vibration-band (20-90 Hz) error power reduction, " << k.name << ", "
-              << (gyro ? "gyro" : "accel") << ": " << k.vib_factor << " (" << 10 * std::log10(k.vib_factor) << " dB)\n";
     // The shallower levels keep the motion band but let the 20-25 Hz vibration through (gyros).
-    EXPECT_GT(k.vib_factor, k.config == 3 ? 10.0 : 1e6);
-    std::cout << "FIGURE motion-band gain, " << k.name << ", " << (gyro ? "gyro" : "accel") << ":";
+    EXPECT_GT(k.vib_factor, k.config == 3 ? 10.0 : 1e6) << k.name;
     for (std::size_t i = 0; i < k.f_hz.size(); ++i) {
-      const double f = k.f_hz[i], g = k.gain[i];
-      std::cout << " " << f << " Hz: " << g;
-      if (f <= within_1pct[k.config][gyro ? 0 : 1]) {
-        EXPECT_NEAR(g, 1.0, 0.01) << k.name << " " << f << " Hz";
+      if (k.f_hz[i] <= within_1pct[k.config][k.gyro ? 0 : 1]) {
+        EXPECT_NEAR(k.gain[i], 1.0, 0.01) << k.name << " " << k.f_hz[i] << " Hz";
       }
     }
-    std::cout << "\n";
   }
 }
 
@@ -94,10 +69,7 @@ TEST(SimuBands, LookaheadErrorAgainstDelay) {
   const LookaheadErrors r = lookahead_errors();
   double last_gyro = INFINITY, last_accel = INFINITY;
   for (const LookaheadError& e : r.runs) {
-    ASSERT_EQ(e.out_size, r.exact_size);
-    std::cout << "FIGURE look-ahead " << e.look << " samples (" << static_cast<double>(e.look) / r.fs_hz
-              << " s): gyro max " << e.max_gyro << " rms " << e.rms_gyro << " rad/s; accel max " << e.max_accel
-              << " rms " << e.rms_accel << " m/s^2 (against the exact " << r.exact_delay << "-sample delay)\n";
+    ASSERT_EQ(e.out_size, r.exact_size) << "look-ahead " << e.look;
     // Longer look-ahead, smaller error (up to rounding once it is negligible).
     EXPECT_LE(e.max_gyro, last_gyro + 1e-12);
     EXPECT_LE(e.max_accel, last_accel + 1e-12);

@@ -77,8 +77,6 @@ TEST(Streaming, EqualsBatchForChunkSizes1And7And1000) {
     // The requirement is 1e-9 away from the record ends; the stream is the batch transform
     // itself, so it holds everywhere, ends included.
     EXPECT_LE(run.max_diff, 1e-9) << "chunk " << run.chunk;
-    std::cout << "FIGURE stream vs batch (overlap-band, window sigma), chunk " << run.chunk
-              << ": max |diff| = " << run.max_diff << "\n";
   }
 }
 

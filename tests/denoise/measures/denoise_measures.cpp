@@ -252,8 +252,6 @@ std::vector<Stage1Edge> stage1_edges() {
 }
 
 RemovedIntegral removed_integral_5min() {
-  // The integral of the removed band near n (here mostly the 59 Hz vibration's velocity), which a
-  // DC gain off by 1e-9 would make drift by 1e-9 * 0.049 m/s * 30000 = 1.5e-6 m/s between halves.
   const Wavelet& w = daubechies(8);
   const auto imu = imu_like(60000, 200.0, 22);
   const auto x = channel(imu, 5);
