@@ -1,5 +1,6 @@
 add_executable(tadds
   main.cpp
+  option_checks.cpp
   cmd_simulate.cpp
   cmd_navigate.cpp
   cmd_denoise.cpp
@@ -31,5 +32,13 @@ if(TADDS_WITH_DDS)
     TADDS_SECURITY_INIT_INSTALL="${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/tadds/scripts/security-init.sh")
 else()
   target_sources(tadds PRIVATE cmd_nodds.cpp)
+  # The option structs name topics and profiles (plain strings, tadds/dds/topics.hpp) in every
+  # build: a view holding only that header, no Fast DDS.
+  set(names_view ${PROJECT_BINARY_DIR}/modules/cli_names/include)
+  file(MAKE_DIRECTORY ${names_view}/tadds/dds)
+  if(NOT EXISTS ${names_view}/tadds/dds/topics.hpp)
+    file(CREATE_LINK ${PROJECT_SOURCE_DIR}/include/tadds/dds/topics.hpp ${names_view}/tadds/dds/topics.hpp SYMBOLIC)
+  endif()
+  target_include_directories(tadds PRIVATE ${names_view})
 endif()
 install(TARGETS tadds RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

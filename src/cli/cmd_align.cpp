@@ -39,6 +39,8 @@ std::optional<Sample> next_row(Reader& r, bool strict, std::size_t& skipped) {
   for (;;) {
     try {
       return r.next();
+    } catch (const ReadError&) {
+      throw;  // the file cannot be read any further: reading again would fail again
     } catch (const Error& e) {
       if (strict) throw;
       ++skipped;
@@ -58,6 +60,8 @@ int run_offline(const AlignOptions& o) {
   if (prior != warm.end()) spdlog::info("sensor {}: warm start from {}", sensor_id, prior->second.origin);
 
   pipeline::Aligner aligner(cfg);
+  io::NavCsvReader nav(o.mins_path);  // the inputs first: an output that is one of them is refused at once
+  io::ImuCsvReader imu(o.simu_path);
   io::StateCsvWriter out(
       o.out_path,
       {fmt::format("tadds align --offline: model {}, MINS {}, SIMU {}", station.filter.model, o.mins_path, o.simu_path),
@@ -74,8 +78,6 @@ int run_offline(const AlignOptions& o) {
   });
   aligner.set_log_callback(log_to_spdlog);
 
-  io::NavCsvReader nav(o.mins_path);
-  io::ImuCsvReader imu(o.simu_path);
   std::size_t skipped = 0;
   std::optional<core::NavSample> n = next_row<io::NavCsvReader, core::NavSample>(nav, o.strict, skipped);
   std::optional<core::ImuIncrement> m = next_row<io::ImuCsvReader, core::ImuIncrement>(imu, o.strict, skipped);

@@ -88,9 +88,7 @@ class AlignLive {
         if (!std::filesystem::exists(path)) continue;
         io::StateCsvReader r(path, id);
         std::optional<pipeline::AlignmentEstimate> last;
-        while (auto e = r.next()) last = e;
-        if (r.torn_final_line())
-          spdlog::warn("align: {}: the last line is incomplete (a killed writer); ignored", path);
+        while (auto e = r.next()) last = e;  // a torn last line is warned about and skipped
         if (last) cfg_.resume_states.emplace(id, *last);
       }
     }

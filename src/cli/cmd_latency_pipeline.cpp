@@ -218,9 +218,9 @@ class PipelineRun {
         us(s.min), us(s.p50), us(s.p90), us(s.p99), us(s.p999), us(s.max), us(s.mean), us(s.stdev));
     if (!o_.out_dir.empty()) {
       std::filesystem::create_directories(o_.out_dir);
-      std::ofstream csv(std::filesystem::path(o_.out_dir) / "pipeline_raw.csv");
-      csv << "latency_ns\n";
-      for (double x : v) csv << fmt::format("{:.0f}\n", x);
+      std::string csv = "latency_ns\n";
+      for (double x : v) csv += fmt::format("{:.0f}\n", x);
+      core::write_file_atomic((std::filesystem::path(o_.out_dir) / "pipeline_raw.csv").string(), csv, "latencies");
       nlohmann::json j = {{"what", "SIMU sample publication to AlignmentState reception, minus the denoiser delay"},
                           {"placement", o_.placement},
                           {"variant", o_.variant},
@@ -232,7 +232,8 @@ class PipelineRun {
                           {"states", n_states},
                           {"denoise_delay_s", denoise_delay_s_},
                           {"latency_ns", tadds::latency::to_json(s)}};
-      std::ofstream(std::filesystem::path(o_.out_dir) / "pipeline_summary.json") << j.dump(2) << "\n";
+      core::write_file_atomic((std::filesystem::path(o_.out_dir) / "pipeline_summary.json").string(), j.dump(2) + "\n",
+                              "summary");
       std::cout << "  raw data and summary in " << o_.out_dir << "\n";
     }
     return 0;

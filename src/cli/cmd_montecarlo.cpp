@@ -21,6 +21,7 @@
 #include "tadds/config/calibration.hpp"
 #include "tadds/config/tuning.hpp"
 #include "tadds/core/error.hpp"
+#include "tadds/core/files.hpp"
 #include "tadds/core/units.hpp"
 #include "tadds/io/csv.hpp"
 #include "tadds/sim/scenario.hpp"
@@ -293,11 +294,7 @@ int run_montecarlo(const McOptions& o) {
     write_runs(r, v, (dir / fmt::format("runs_{}.csv", names[v])).string());
   }
   const std::string md = summary_markdown(r, wall, o);
-  {
-    std::ofstream f(dir / "summary.md");
-    f << md;
-    if (!f) throw Error("cannot write " + (dir / "summary.md").string());
-  }
+  core::write_file_atomic((dir / "summary.md").string(), md, "summary");
   std::cout << md << std::flush;
   if (o.plots) {
     const std::string script = plot_script("plot_montecarlo.py");
@@ -324,7 +321,9 @@ void register_montecarlo(CLI::App& app, Context& ctx) {
                                  "The paper's Monte Carlo study: V, V&ATT, V&ATT+wavelet over seeded runs, with "
                                  "tables and plots");
   sub->add_option("--scenario", o->scenario_path, "Scenario file (default: the built-in default scenario)");
-  sub->add_option("--runs", o->runs, "Number of runs (seeds seed .. seed+runs-1)")->capture_default_str();
+  sub->add_option("--runs", o->runs, "Number of runs (seeds seed .. seed+runs-1)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{100000}))
+      ->capture_default_str();
   sub->add_option("--variants", o->variants,
                   "Comma-separated filter models: v, vatt, vatt-wavelet (the paper's); also vatt-rw (the paper's "
                   "random-walk flexure), vatt18 (the 18-state model on raw data), vatt24 (V&ATT with the "
@@ -334,12 +333,18 @@ void register_montecarlo(CLI::App& app, Context& ctx) {
                   "Velocity-matching rate [Hz] (the study runs at the paper's rates, whatever the installation's "
                   "filter section says)")
       ->capture_default_str();
-  sub->add_option("--att-rate", o->att_rate_hz, "Attitude-matching rate [Hz]")->capture_default_str();
+  sub->add_option("--att-rate", o->att_rate_hz, "Attitude-matching rate [Hz]")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   sub->add_option("--propagation-step", o->propagation_step_s, "Covariance propagation step [s] (0: every sample)")
       ->capture_default_str();
   sub->add_option("--seed", o->seed, "Seed of the first run")->capture_default_str();
-  sub->add_option("--threads", o->threads, "Worker threads (0: all cores)")->capture_default_str();
-  sub->add_option("--eval-rate", o->eval_rate_hz, "Evaluation instants per second")->capture_default_str();
+  sub->add_option("--threads", o->threads, "Worker threads (0: all cores)")
+      ->check(CLI::Range(0u, 1024u))
+      ->capture_default_str();
+  sub->add_option("--eval-rate", o->eval_rate_hz, "Evaluation instants per second")
+      ->check(CLI::Range(1e-3, 1000.0))
+      ->capture_default_str();
   sub->add_option("--out", o->out_dir, "Output directory")->capture_default_str();
   sub->add_option("--python", o->python, "Python 3 with matplotlib for the plots")->capture_default_str();
   sub->add_flag("!--no-plots", o->plots, "Write the CSV files and the summary only");

@@ -142,6 +142,7 @@ class Run {
         const core::Vec3 z = s.zeta_stat_rad + s.zeta_flex_rad;
         w.row({t, z.x(), z.y(), z.z()});
       }
+      w.close();
     }
   }
 

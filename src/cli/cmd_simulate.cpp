@@ -1,5 +1,6 @@
 // tadds simulate: a scenario file -> truth, MINS navigation and SIMU IMU files (docs/simulation.md).
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include <chrono>
 #include <filesystem>
@@ -32,10 +33,35 @@ struct SimulateArgs {
   bool quiet = false;
 };
 
+/// The bytes the files will take follow from the durations and rates: estimated (typical row
+/// widths of each file) and checked against the free space before anything is simulated.
+void check_output_size(const sim::Scenario& sc, const SimulateArgs& a) {
+  const double t_s = sc.flight.duration_s();
+  const double nav_rate = a.truth_rate_hz > 0.0 ? a.truth_rate_hz : sc.mins.rate_hz;
+  double bytes = t_s * (nav_rate + sc.mins.rate_hz) * 420.0;  // truth.csv, mins_nav.csv
+  for (const sim::SimuSpec& s : sc.simu) {
+    const double truth_rate = a.simu_truth_rate_hz > 0.0 ? a.simu_truth_rate_hz : s.rate_hz;
+    bytes += t_s * (s.rate_hz * (a.ideal ? 2.0 : 1.0) * 190.0 + truth_rate * 1500.0);
+  }
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path dir = fs::absolute(a.out, ec);
+  while (!dir.empty() && !fs::exists(dir, ec) && dir != dir.parent_path()) dir = dir.parent_path();
+  const fs::space_info sp = fs::space(dir, ec);
+  spdlog::info("tadds simulate: {:.0f} s of flight, about {:.0f} MB of files to write into {}", t_s, bytes / 1e6,
+               a.out);
+  if (!ec && static_cast<double>(sp.available) < 1.1 * bytes)
+    throw Error(
+        fmt::format("{}: the simulation's files need about {:.0f} MB, the file system has {:.0f} MB free "
+                    "(shorten the flight, lower --simu-truth-rate-hz / --truth-rate-hz, or write elsewhere)",
+                    a.out, bytes / 1e6, static_cast<double>(sp.available) / 1e6));
+}
+
 int run_simulate(const SimulateArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   const sim::Scenario sc = a.scenario.empty() ? sim::default_scenario() : sim::load_scenario(a.scenario);
   const std::uint64_t seed = a.seed_given ? a.seed : sc.seed;
+  check_output_size(sc, a);
   sim::SimOptions opt;
   opt.imu_ideal = a.ideal;
   opt.simu_truth = a.simu_truth_rate_hz <= 0.0;
@@ -58,12 +84,12 @@ int run_simulate(const SimulateArgs& a) {
                           "# " + comments[0] + "\n# the installation of the scenario, without its truth\n" +
                               config::installation_to_yaml(sc.installation),
                           "installation");
-  {
-    std::ofstream y(path("scenario.yaml"));
-    y << "# " << comments[0] << "\n# every field of the scenario as run (tadds simulate --scenario this-file)\n"
-      << sim::scenario_to_yaml(sc);
-    if (!y) throw Error(fmt::format("{}: write failed", written.back()));
-  }
+  core::write_file_atomic(path("scenario.yaml"),
+                          "# " + comments[0] +
+                              "\n# every field of the scenario as run (tadds simulate --scenario "
+                              "this-file)\n" +
+                              sim::scenario_to_yaml(sc),
+                          "scenario");
   {
     io::NavCsvWriter w(path("truth.csv"), {comments[0], "aircraft (MINS frame a) truth, error-free"});
     const std::vector<sim::TruthSample> tr = a.truth_rate_hz > 0.0 ? r.aircraft_truth(a.truth_rate_hz) : r.truth;

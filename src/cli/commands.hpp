@@ -28,6 +28,9 @@ void register_selftest(CLI::App& app, Context& ctx);
 /// `tadds security init|check` (DDS-Security material, docs/security.md).
 void register_security(CLI::App& app, Context& ctx);
 
+/// Gives every numeric option of `app` and its subcommands the number rule (option_checks.cpp).
+void check_numeric_options(CLI::App& app);
+
 /// Exit code of a subcommand that is not implemented in this build.
 inline constexpr int kExitNotImplemented = 3;
 

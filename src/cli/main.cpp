@@ -39,6 +39,8 @@ int main(int argc, char** argv) {
   register_echo(app, ctx);
   register_selftest(app, ctx);
   register_security(app, ctx);
+  check_numeric_options(app);
+  tadds::set_warning_handler([](const std::string& m) { spdlog::warn("{}", m); });
 
   try {
     app.parse(argc, argv);

@@ -154,7 +154,7 @@ Calibration load_calibration(const std::string& path) {
 }
 
 void write_calibration(const std::string& path, const Calibration& c) {
-  core::write_file_atomic(path, calibration_to_yaml(c), "calibration");
+  core::write_file_atomic(path, calibration_to_yaml(c), "calibration", core::ReplaceInput::kAllowed);
 }
 
 StationPrior warm_start_prior(const StationCalibration& c, const StationSpec& st, double inflation) {

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -42,13 +43,17 @@ bool skippable(const std::string& line) {
 }  // namespace
 
 CsvReader::CsvReader(const std::string& path) : path_(path), in_(path) {
-  if (!in_) throw Error(fmt::format("{}: cannot open for reading", path));
+  if (!in_) throw Error(fmt::format("{}: cannot open for reading: {}", path, std::strerror(errno)));
+  core::note_input(path);
   std::string header;
+  errno = 0;
   while (std::getline(in_, header)) {
     ++line_no_;
     if (!skippable(header)) break;
     header.clear();
   }
+  if (in_.bad())
+    throw ReadError(fmt::format("{}:{}: read error: {}", path, line_no_ + 1, std::strerror(errno ? errno : EIO)));
   if (header.empty()) throw Error(fmt::format("{}: empty file, expected a header row", path));
   std::vector<std::string_view> names;
   split(header, names);
@@ -74,16 +79,28 @@ std::size_t CsvReader::index(std::string_view name) const {
 }
 
 bool CsvReader::next() {
+  if (torn_) return false;
+  errno = 0;
   while (std::getline(in_, row_)) {
     ++line_no_;
     if (skippable(row_)) continue;
+    if (in_.eof()) {  // no newline after it: a row cut off by its writer
+      torn_ = true;
+      warn(
+          fmt::format("{}:{}: the last line has no line end (its writer stopped in the middle of the row?): "
+                      "taken as the end of the data, that line not read (a complete file ends each line with "
+                      "a newline)",
+                      path_, line_no_));
+      return false;
+    }
     split(row_, fields_);
     if (fields_.size() != columns_.size())
       throw Error(
           fmt::format("{}:{}: {} fields, the header has {} columns", path_, line_no_, fields_.size(), columns_.size()));
     return true;
   }
-  if (in_.bad()) throw Error(fmt::format("{}:{}: read error", path_, line_no_));
+  if (in_.bad())
+    throw ReadError(fmt::format("{}:{}: read error: {}", path_, line_no_ + 1, std::strerror(errno ? errno : EIO)));
   return false;
 }
 
@@ -105,6 +122,14 @@ double CsvReader::get(std::size_t col) const {
   return v;
 }
 
+double CsvReader::get(std::size_t col, const core::limits::Range& range) const {
+  const double v = get(col);
+  if (!range.contains(v))
+    throw Error(
+        fmt::format("{}: {} (not physically possible: core/limits.hpp)", where(col), core::limits::outside(v, range)));
+  return v;
+}
+
 std::uint64_t CsvReader::get_uint(std::size_t col) const {
   const std::string_view f = fields_.at(col);
   std::uint64_t v = 0;
@@ -116,41 +141,31 @@ std::uint64_t CsvReader::get_uint(std::size_t col) const {
 
 CsvWriter::CsvWriter(const std::string& path, std::vector<std::string> columns,
                      const std::vector<std::string>& comment_lines)
-    : path_(path), columns_(std::move(columns)) {
-  file_ = std::fopen(path.c_str(), "w");
-  if (file_ == nullptr) throw Error(fmt::format("{}: cannot open for writing", path));
+    : file_(path, "CSV"), columns_(std::move(columns)) {
   buf_.reserve(32 * columns_.size());
-  for (const auto& c : comment_lines) fmt::print(file_, "# {}\n", c);
-  fmt::print(file_, "{}\n", fmt::join(columns_, ","));
+  for (const auto& c : comment_lines) file_.write(fmt::format("# {}\n", c));
+  file_.write(fmt::format("{}\n", fmt::join(columns_, ",")));
 }
 
-CsvWriter::~CsvWriter() {
-  if (file_ != nullptr) std::fclose(file_);
-}
+CsvWriter::~CsvWriter() = default;
 
 void CsvWriter::row(const std::vector<double>& values) {
   row(values.data(), values.size());
 }
 
 void CsvWriter::row(const double* values, std::size_t n) {
-  if (file_ == nullptr) throw Error(fmt::format("{}: write after close", path_));
-  if (n != columns_.size()) throw Error(fmt::format("{}: row of {} values for {} columns", path_, n, columns_.size()));
+  if (n != columns_.size()) throw Error(fmt::format("{}: row of {} values for {} columns", path(), n, columns_.size()));
   buf_.clear();
   for (std::size_t i = 0; i < n; ++i) {
     if (i) buf_.push_back(',');
     fmt::format_to(std::back_inserter(buf_), "{}", values[i]);  // shortest round-trip form
   }
   buf_.push_back('\n');
-  if (std::fwrite(buf_.data(), 1, buf_.size(), file_) != buf_.size())
-    throw Error(fmt::format("{}: write failed", path_));
+  file_.write(buf_);
 }
 
 void CsvWriter::close() {
-  if (file_ == nullptr) return;
-  const bool ok = std::fflush(file_) == 0 && std::ferror(file_) == 0;
-  const bool closed = std::fclose(file_) == 0;
-  file_ = nullptr;
-  if (!ok || !closed) throw Error(fmt::format("{}: write failed (disk full?)", path_));
+  if (!file_.committed()) file_.commit();
 }
 
 CsvAppender::CsvAppender(const std::string& path, std::vector<std::string> columns,
@@ -171,13 +186,41 @@ CsvAppender::CsvAppender(const std::string& path, std::vector<std::string> colum
       break;
     }
   }
-  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd_ < 0) throw Error(fmt::format("{}: cannot open for appending: {}", path, std::strerror(errno)));
+  if (appended_) drop_torn_tail();
   if (!appended_) {
     std::string head;
     for (const auto& c : comment_lines) head += "# " + c + "\n";
     write_all(head + header + "\n");
   }
+}
+
+void CsvAppender::drop_torn_tail() {
+  // A row cut off by a killed writer has no line end; appending after it would glue the next row
+  // onto it. Cut the file back to its last complete line.
+  const off_t size = ::lseek(fd_, 0, SEEK_END);
+  if (size <= 0) return;
+  char last = '\n';
+  if (::pread(fd_, &last, 1, size - 1) != 1 || last == '\n') return;
+  off_t keep = size - 1;
+  char block[4096];
+  while (keep > 0) {
+    const off_t from = std::max<off_t>(0, keep - static_cast<off_t>(sizeof block));
+    const ssize_t n = ::pread(fd_, block, static_cast<std::size_t>(keep - from), from);
+    if (n <= 0) break;
+    const void* nl = ::memrchr(block, '\n', static_cast<std::size_t>(n));
+    if (nl != nullptr) {
+      keep = from + (static_cast<const char*>(nl) - block) + 1;
+      break;
+    }
+    keep = from;
+  }
+  if (::ftruncate(fd_, keep) != 0)
+    throw Error(fmt::format("{}: cannot cut off its torn last line: {}", path_, std::strerror(errno)));
+  warn(
+      fmt::format("{}: removed the torn last line ({} bytes without a line end) before appending", path_, size - keep));
+  if (keep == 0) appended_ = false;  // not even the header was complete: start the file again
 }
 
 CsvAppender::~CsvAppender() {

@@ -29,16 +29,16 @@ ImuCsvReader::ImuCsvReader(const std::string& path) : csv_(path) {
 std::optional<core::ImuIncrement> ImuCsvReader::next() {
   if (!csv_.next()) return std::nullopt;
   core::ImuIncrement s;
-  s.stamp_ns = core::s_to_ns(csv_.get(c_t_));
-  s.dt_s = csv_.get(c_dt_);
-  if (!(s.dt_s > 0.0)) throw Error(fmt::format("{}: dt_s must be > 0", csv_.where(c_dt_)));
+  namespace lim = core::limits;
+  s.stamp_ns = core::s_to_ns(csv_.get(c_t_, lim::kTime_s));
+  s.dt_s = csv_.get(c_dt_, lim::kImuInterval_s);
   if (last_t_ns_ && s.stamp_ns <= *last_t_ns_)
     throw Error(fmt::format("{}: time stamp does not increase (previous row t_s = {})", csv_.where(c_t_),
                             core::ns_to_s(*last_t_ns_)));
   last_t_ns_ = s.stamp_ns;
   for (int i = 0; i < 3; ++i) {
-    s.dtheta_b_rad[i] = csv_.get(c_dth_[i]);
-    s.dv_b_mps[i] = csv_.get(c_dv_[i]);
+    s.dtheta_b_rad[i] = csv_.get(c_dth_[i], lim::angle_increment(s.dt_s));
+    s.dv_b_mps[i] = csv_.get(c_dv_[i], lim::velocity_increment(s.dt_s));
   }
   s.seq = c_seq_ ? csv_.get_uint(*c_seq_) : row_;
   s.status = c_status_ ? static_cast<std::uint32_t>(csv_.get_uint(*c_status_)) : 0U;

@@ -56,17 +56,19 @@ NavCsvReader::NavCsvReader(const std::string& path) : csv_(path) {
 std::optional<core::NavSample> NavCsvReader::next() {
   if (!csv_.next()) return std::nullopt;
   core::NavSample s;
-  s.stamp_ns = core::s_to_ns(csv_.get(c_t_));
+  namespace lim = core::limits;
+  s.stamp_ns = core::s_to_ns(csv_.get(c_t_, lim::kTime_s));
   if (last_t_ns_ && s.stamp_ns <= *last_t_ns_)
     throw Error(fmt::format("{}: time stamp does not increase (previous row t_s = {})", csv_.where(c_t_),
                             core::ns_to_s(*last_t_ns_)));
   last_t_ns_ = s.stamp_ns;
   s.lat_rad = csv_.get(c_lat_);
-  s.lon_rad = csv_.get(c_lon_);
-  s.h_m = csv_.get(c_h_);
-  if (std::fabs(s.lat_rad) > 0.5 * 3.14159265358979323846 + 1e-12)
-    throw Error(fmt::format("{}: latitude outside [-pi/2, pi/2] rad (degrees given?)", csv_.where(c_lat_)));
-  for (int i = 0; i < 3; ++i) s.vel_n_mps[i] = csv_.get(c_v_[i]);
+  if (!lim::kLatitude_rad.contains(s.lat_rad))
+    throw Error(
+        fmt::format("{}: latitude {} outside [-pi/2, pi/2] rad (degrees given?)", csv_.where(c_lat_), s.lat_rad));
+  s.lon_rad = csv_.get(c_lon_, lim::kLongitude_rad);
+  s.h_m = csv_.get(c_h_, lim::kHeight_m);
+  for (int i = 0; i < 3; ++i) s.vel_n_mps[i] = csv_.get(c_v_[i], lim::kVelocity_mps);
   std::uint32_t valid = core::kNavValidAll;
   if (c_q_[0] && c_q_[1] && c_q_[2] && c_q_[3]) {
     core::Quat q(csv_.get(*c_q_[0]), csv_.get(*c_q_[1]), csv_.get(*c_q_[2]), csv_.get(*c_q_[3]));
@@ -75,15 +77,18 @@ std::optional<core::NavSample> NavCsvReader::next() {
       throw Error(fmt::format("{}: attitude quaternion has norm {} (must be 1)", csv_.where(*c_q_[0]), n));
     s.q_an = q.normalized();
   } else {
-    s.q_an = core::euler_to_quat(core::Vec3(csv_.get(*c_rpy_[0]), csv_.get(*c_rpy_[1]), csv_.get(*c_rpy_[2])));
+    const double roll = csv_.get(*c_rpy_[0], lim::kEulerAngle_rad);
+    const double pitch = csv_.get(*c_rpy_[1], lim::kPitch_rad);
+    const double yaw = csv_.get(*c_rpy_[2], lim::kEulerAngle_rad);
+    s.q_an = core::euler_to_quat(core::Vec3(roll, pitch, yaw));
   }
   if (c_w_[0] && c_w_[1] && c_w_[2]) {
-    for (int i = 0; i < 3; ++i) s.omega_ia_a_radps[i] = csv_.get(*c_w_[i]);
+    for (int i = 0; i < 3; ++i) s.omega_ia_a_radps[i] = csv_.get(*c_w_[i], lim::kRate_radps);
   } else {
     valid &= ~static_cast<std::uint32_t>(core::kNavValidRate);
   }
   if (c_f_[0] && c_f_[1] && c_f_[2]) {
-    for (int i = 0; i < 3; ++i) s.f_a_mps2[i] = csv_.get(*c_f_[i]);
+    for (int i = 0; i < 3; ++i) s.f_a_mps2[i] = csv_.get(*c_f_[i], lim::kSpecificForce_mps2);
   } else {
     valid &= ~static_cast<std::uint32_t>(core::kNavValidForce);
   }

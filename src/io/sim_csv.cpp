@@ -88,7 +88,9 @@ std::vector<sim::SimuTruthSample> read_simu_truth_csv(const std::string& path) {
   std::optional<core::TimeNs> last;
   while (r.next()) {
     std::size_t i = 0;
+    namespace lim = core::limits;
     auto get = [&] { return r.get(idx[i++]); };
+    auto get_in = [&](const lim::Range& range) { return r.get(idx[i++], range); };
     auto get3 = [&] {
       const double x = get(), y = get(), z = get();
       return core::Vec3(x, y, z);
@@ -102,12 +104,12 @@ std::vector<sim::SimuTruthSample> read_simu_truth_csv(const std::string& path) {
       return q.normalized();
     };
     sim::SimuTruthSample s;
-    s.stamp_ns = core::s_to_ns(get());
+    s.stamp_ns = core::s_to_ns(get_in(lim::kTime_s));
     if (last && s.stamp_ns <= *last) throw Error(fmt::format("{}: time stamp does not increase", r.where(idx[0])));
     last = s.stamp_ns;
-    s.lat_rad = get();
-    s.lon_rad = get();
-    s.h_m = get();
+    s.lat_rad = get_in(lim::kLatitude_rad);
+    s.lon_rad = get_in(lim::kLongitude_rad);
+    s.h_m = get_in(lim::kHeight_m);
     s.vel_n_mps = get3();
     s.q_bn = get_q("attitude");
     get3();  // roll, pitch, yaw: for people

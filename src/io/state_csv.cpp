@@ -87,30 +87,13 @@ StateCsvReader::StateCsvReader(const std::string& path, std::uint32_t sensor_id)
 }
 
 std::optional<pipeline::AlignmentEstimate> StateCsvReader::next() {
-  if (torn_) return std::nullopt;
-  bool more = false;
-  try {
-    more = csv_.next();
-  } catch (const Error& e) {
-    // A short last line is what a writer killed in the middle of a row leaves: the end of the data.
-    const std::string first = e.what();
-    bool after = false;
-    try {
-      after = csv_.next();
-    } catch (const Error&) {
-      after = true;
-    }
-    if (after) throw Error(first);
-    torn_ = true;
-    return std::nullopt;
-  }
-  if (!more) return std::nullopt;
+  if (!csv_.next()) return std::nullopt;  // a torn last line ends the data (CsvReader)
   pipeline::AlignmentEstimate e;
   e.sensor_id = sensor_id_;
   std::size_t k = 0;
   const auto get = [&]() { return csv_.get(cols_[k++]); };
   const auto get_u = [&]() { return csv_.get_uint(cols_[k++]); };
-  e.stamp_ns = core::s_to_ns(get());
+  e.stamp_ns = core::s_to_ns(csv_.get(cols_[k++], core::limits::kTime_s));
   e.seq = get_u();
   for (core::Quat* q : {&e.q_bn, &e.q_ab}) {
     const double w = get(), x = get(), y = get(), z = get();

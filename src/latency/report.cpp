@@ -8,6 +8,7 @@
 #include <map>
 
 #include "tadds/core/error.hpp"
+#include "tadds/core/files.hpp"
 
 namespace tadds::latency {
 
@@ -220,11 +221,7 @@ nlohmann::json to_json(const CaseResult& c) {
 
 namespace {
 void write_file(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw Error(fmt::format("{}: cannot open for writing", path));
-  out << text;
-  out.close();
-  if (!out) throw Error(fmt::format("{}: write failed", path));
+  core::write_file_atomic(path, text, "latency report");
 }
 }  // namespace
 

@@ -10,6 +10,7 @@
 #include "engine.hpp"
 #include "tadds/core/earth.hpp"
 #include "tadds/core/error.hpp"
+#include "tadds/core/limits.hpp"
 #include "tadds/core/rotations.hpp"
 #include "tadds/filter/ekf.hpp"
 #include "tadds/filter/measurements.hpp"
@@ -226,6 +227,10 @@ struct Aligner::Impl {
   }
 
   bool push_nav(const core::NavSample& s) {
+    if (const auto why = core::limits::check(s)) {
+      bad(describe(s) + ": " + *why);
+      return false;
+    }
     const NavBuffer::PushResult r = nav.push(s);
     if (r != NavBuffer::PushResult::kAccepted) {
       bad(describe(s) + ": " + NavBuffer::describe(r));
@@ -240,12 +245,8 @@ struct Aligner::Impl {
   bool push_imu(const core::ImuIncrement& in) {
     core::ImuIncrement s = in;
     s.status &= ~(kImuBridged | kImuBridgeGapMask);  // only the pipeline sets them
-    if (!s.dtheta_b_rad.allFinite() || !s.dv_b_mps.allFinite() || !std::isfinite(s.dt_s)) {
-      bad(describe(s) + ": non-finite value");
-      return false;
-    }
-    if (!(s.dt_s > 0.0) || s.dt_s > 1.0) {
-      bad(describe(s) + ": interval dt_s = " + std::to_string(s.dt_s) + " s out of (0, 1]");
+    if (const auto why = core::limits::check(s)) {
+      bad(describe(s) + ": " + *why);
       return false;
     }
     if (s.status & kImuErrorBits) {

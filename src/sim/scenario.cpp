@@ -11,6 +11,7 @@
 
 #include "installation_yaml.hpp"
 #include "tadds/core/error.hpp"
+#include "tadds/core/limits.hpp"
 #include "tadds/core/rotations.hpp"
 #include "tadds/core/units.hpp"
 
@@ -108,6 +109,26 @@ void Scenario::validate() const {
   }
   auto finite3 = [](const Vec3& v) { return v.allFinite(); };
   if (!(mins.rate_hz > 0.0 && mins.rate_hz <= 2000.0)) fail("mins.rate_hz must be in (0, 2000]");
+  // The simulator holds every sample of a run in memory: its size follows from the durations and
+  // the fastest rate, and is checked before any is taken (core/limits.hpp).
+  double rate_hz = mins.rate_hz;
+  std::string rate_of = "mins.rate_hz";
+  for (const SimuSpec& st : simu)
+    if (st.rate_hz > rate_hz) {
+      rate_hz = st.rate_hz;
+      rate_of = fmt::format("the rate_hz of sensor {}", st.sensor_id);
+    }
+  double t_end = 0.0;
+  for (std::size_t k = 0; k < flight.segments.size(); ++k) {
+    t_end += flight.segments[k].duration_s;
+    if (t_end * rate_hz > core::limits::kMaxSimulatedSamples)
+      fail(
+          fmt::format("flight.segments[{}] (duration_s {:g}) brings the flight to {:g} s, {:.3g} samples at {} "
+                      "({:g} Hz): more than the simulator's limit of {:.3g} samples per sensor and run "
+                      "(core/limits.hpp kMaxSimulatedSamples); shorten the flight or lower the rate",
+                      k, flight.segments[k].duration_s, t_end, t_end * rate_hz, rate_of, rate_hz,
+                      core::limits::kMaxSimulatedSamples));
+  }
   const MinsErrors& me = mins.errors;
   if (!finite3(me.attitude_bias_rad) || !finite3(me.velocity_bias_mps)) fail("mins.errors: biases must be finite");
   for (double v :

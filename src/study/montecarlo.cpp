@@ -123,6 +123,7 @@ VariantSpec variant_spec(const std::string& name) {
 
 MonteCarloResult run_monte_carlo(const MonteCarloConfig& cfg) {
   if (cfg.variants.empty()) throw Error("monte carlo: no variants given");
+  if (cfg.runs == 0) throw Error("monte carlo: runs must be >= 1");
   if (cfg.station >= cfg.scenario.simu.size()) {
     throw Error("monte carlo: scenario " + cfg.scenario.source + " has no SIMU station " + std::to_string(cfg.station));
   }

@@ -34,7 +34,7 @@ TEST(ImuCsv, RoundTripIsExact) {
     s.stamp_ns = 1'000'000'000LL + 5'000'000LL * i + 3;  // odd ns survive the t_s column
     s.dt_s = 0.005;
     s.dtheta_b_rad = core::Vec3(1e-5 * i, -std::sqrt(2.0) * 1e-7, 1.0 / 3.0);
-    s.dv_b_mps = core::Vec3(0.1 * i, 9.80665 * 0.005, -1e-300);
+    s.dv_b_mps = core::Vec3(1e-3 * i, 9.80665 * 0.005, -1e-300);  // up to 100 m/s² over 5 ms
     s.seq = static_cast<std::uint64_t>(i);
     s.status = i % 3 == 0 ? 256U : 0U;
     in.push_back(s);

@@ -2,6 +2,10 @@
 // Minimal, strict CSV for numeric tables with a header row whose column names carry their unit
 // (t_s, dtheta_x_rad, vn_mps, ...). Every parse error names the file, the line and the column.
 // Lines that are empty or start with '#' are skipped (comments, e.g. provenance).
+// Every tadds writer ends each row with a newline, so a last line without one is a row a writer
+// was cut off in (killed, disk full): the reader takes it as the end of the data, with a warning
+// (tadds::warn) naming the file and line, rather than read a number cut short.
+// An OS read error is a tadds::ReadError (fatal: reading again fails again).
 
 #include <cstdint>
 #include <fstream>
@@ -9,6 +13,9 @@
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "tadds/core/files.hpp"
+#include "tadds/core/limits.hpp"
 
 namespace tadds::io {
 
@@ -28,9 +35,13 @@ class CsvReader {
 
   /// Advances to the next data row; false at the end. Throws on a wrong field count.
   bool next();
+  /// The data ended at a torn last line (one without a line end), which was not read.
+  bool torn() const { return torn_; }
 
   /// Field `col` of the current row as a finite double; throws naming file, line and column.
   double get(std::size_t col) const;
+  /// Same, and inside `range` (core/limits.hpp); throws naming file, line, column and the range.
+  double get(std::size_t col, const core::limits::Range& range) const;
   /// Field `col` as an unsigned integer; throws naming file, line and column.
   std::uint64_t get_uint(std::size_t col) const;
 
@@ -45,14 +56,19 @@ class CsvReader {
   std::string row_;
   std::vector<std::string_view> fields_;
   std::size_t line_no_ = 0;
+  bool torn_ = false;
 };
 
 /// Writes a header row and rows of numbers, each printed in its shortest exact (round-trip) form.
+/// The file appears under its name only when close() succeeds (core::AtomicFile): a run that fails
+/// or is killed leaves no file (or the previous complete one) there. A path that is one of this
+/// process's inputs is refused.
 class CsvWriter {
  public:
-  /// Creates (truncates) `path`; throws tadds::Error naming the file on failure.
+  /// Starts `path`; throws tadds::Error naming the file on failure.
   CsvWriter(const std::string& path, std::vector<std::string> columns,
             const std::vector<std::string>& comment_lines = {});
+  /// Without close(): the partial output is removed.
   ~CsvWriter();
   CsvWriter(const CsvWriter&) = delete;
   CsvWriter& operator=(const CsvWriter&) = delete;
@@ -61,16 +77,15 @@ class CsvWriter {
   void row(const std::vector<double>& values);
   /// Same, without allocating: `n` values.
   void row(const double* values, std::size_t n);
-  /// Flushes and checks the stream; throws naming the file if a write failed.
+  /// Completes the file and puts it in place; throws naming the file and the OS error.
   void close();
 
-  const std::string& path() const { return path_; }
+  const std::string& path() const { return file_.path(); }
   std::size_t column_count() const { return columns_.size(); }
 
  private:
-  std::string path_;
+  core::AtomicFile file_;
   std::vector<std::string> columns_;
-  std::FILE* file_ = nullptr;
   std::string buf_;
 };
 
@@ -94,6 +109,7 @@ class CsvAppender {
 
  private:
   void write_all(const std::string& text);
+  void drop_torn_tail();
   std::string path_;
   std::vector<std::string> columns_;
   int fd_ = -1;

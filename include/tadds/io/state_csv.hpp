@@ -44,17 +44,15 @@ class StateCsvReader {
  public:
   StateCsvReader(const std::string& path, std::uint32_t sensor_id);
   /// Next estimate, or nullopt at the end. Throws tadds::Error on bad data, except for a torn
-  /// final line (fewer fields than the header, at the end of the file), which ends the data and
-  /// sets torn_final_line().
+  /// final line (no line end: a writer cut off in the row), which ends the data and sets
+  /// torn_final_line().
   std::optional<pipeline::AlignmentEstimate> next();
-  bool torn_final_line() const { return torn_; }
+  bool torn_final_line() const { return csv_.torn(); }
 
  private:
   CsvReader csv_;
   std::uint32_t sensor_id_;
   std::vector<std::size_t> cols_;
-  bool torn_ = false;
-  std::optional<std::string> pending_error_;
 };
 
 /// Every estimate of a state file.
