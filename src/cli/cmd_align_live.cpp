@@ -173,10 +173,11 @@ class AlignLive {
     const auto c = node.counters();
     std::cout << fmt::format(
         "tadds align: {} ({}), {} IMU and {} MINS samples taken, {} states published; unknown sensor {}, other MINS "
-        "source {}, publisher restarts {}, resumed {}, deadline missed {}, incompatible QoS {}, samples lost {}\n",
+        "source {}, publisher restarts {}, duplicate-writer samples dropped {}, resumed {}, deadline missed {}, "
+        "incompatible QoS {}, samples lost {}\n",
         why, o_.out_dir.empty() ? "no files" : "state files in " + o_.out_dir, c.imu_received, c.nav_received,
-        c.states_published, c.unknown_sensor, c.nav_other_source, c.publisher_restarts, c.resumed, c.deadline_missed,
-        c.incompatible_qos, c.samples_lost);
+        c.states_published, c.unknown_sensor, c.nav_other_source, c.publisher_restarts, c.duplicate_writer, c.resumed,
+        c.deadline_missed, c.incompatible_qos, c.samples_lost);
     if (part.secure()) {
       const auto s = part.security_counters();
       std::cout << fmt::format(

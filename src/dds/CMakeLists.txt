@@ -2,7 +2,7 @@
 # publishers, the alignment node. On the math's pipeline and config modules, not on sim or study.
 tadds_module(dds
   SOURCES qos.cpp security.cpp security_monitor.cpp participant.cpp convert.cpp format.cpp publishers.cpp
-          alignment_node.cpp sensor_filter.cpp
+          alignment_node.cpp sensor_filter.cpp shm.cpp
   DEPS base pipeline config
   PUBLIC_LIBS tadds_msgs fastrtps fastcdr nlohmann_json::nlohmann_json
   PRIVATE_LIBS fmt::fmt tinyxml2::tinyxml2 OpenSSL::Crypto)

@@ -21,6 +21,11 @@
 
 namespace tadds::dds {
 namespace {
+/// A writer of a sensor_id takes the station over from the current one once the current is no
+/// longer matched (its process ended) or has delivered nothing for this long (killed: its
+/// participant's lease has not yet run out); before, it is a duplicate.
+constexpr std::int64_t kWriterTakeoverNs = 1'000'000'000;
+
 std::int64_t steady_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
       .count();
@@ -60,6 +65,8 @@ struct AlignmentNode::Impl {
     std::int64_t limit_ns = 0;         ///< node deadline: imu_deadline_periods x the last dt_s (0: none)
     bool silent = false;               ///< node deadline: missed, not yet followed by a sample
     std::optional<pipeline::AlignmentEstimate> latest;
+    std::int64_t last_sample_ns = 0;                       ///< steady time of the current writer's last sample
+    std::set<fdds::InstanceHandle_t> duplicates_reported;  ///< other writers of this sensor_id, said once
   };
 
   explicit Impl(AlignmentNodeConfig cfg) : cfg_(std::move(cfg)) {}
@@ -538,8 +545,27 @@ void AlignmentNode::Impl::handle(const ImuItem& m) {
     }
     return;
   }
+  if (s->publication != fdds::InstanceHandle_t{} && m.publication != s->publication &&
+      m.arrival_ns - s->last_sample_ns < kWriterTakeoverNs && imu_reader_ && imu_reader_->is_matched(s->publication)) {
+    // Two writers of one sensor_id (two `tadds simu` for one station, a misconfigured pylon): the
+    // first keeps the station while it delivers; the other's samples are dropped, said once.
+    {
+      std::lock_guard<std::mutex> lk(mutex_);
+      ++counters_.duplicate_writer;
+    }
+    if (s->duplicates_reported.insert(m.publication).second) {
+      log(pipeline::LogLevel::kError,
+          fmt::format("alignment node: sensor {}: a second writer publishes sensor_id {} on '{}': {} while {} "
+                      "does; its samples are dropped (the first writer keeps the station until silent for {} s). "
+                      "Two SIMU publishers with one --sensor-id?",
+                      m.sensor_id, m.sensor_id, cfg_.topics.imu, writer_origin(m.publication),
+                      writer_origin(s->publication), kWriterTakeoverNs / 1'000'000'000));
+    }
+    return;
+  }
   if (s->publication != fdds::InstanceHandle_t{} && m.publication != s->publication) {
-    // A different DataWriter now publishes this sensor (e.g. a restarted SIMU): a new stream.
+    // A different DataWriter now publishes this sensor after the first fell silent (a restarted
+    // SIMU): a new stream.
     s->seq_base = s->latest ? s->latest->seq + 1 : s->seq_base;
     log(pipeline::LogLevel::kWarn,
         fmt::format("alignment node: sensor {}: new publisher on '{}'; the alignment restarts", m.sensor_id,
@@ -556,6 +582,7 @@ void AlignmentNode::Impl::handle(const ImuItem& m) {
   }
   s->instance = m.instance;
   s->publication = m.publication;
+  s->last_sample_ns = m.arrival_ns;
   if (node_deadline_ && std::isfinite(m.s.dt_s) && m.s.dt_s > 0.0) {
     s->last_arrival_ns = m.arrival_ns;
     s->limit_ns = static_cast<std::int64_t>(cfg_.imu_deadline_periods * m.s.dt_s * 1e9);

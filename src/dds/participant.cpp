@@ -10,6 +10,7 @@
 #include "security_monitor.hpp"
 #include "sensor_filter.hpp"
 #include "tadds/core/error.hpp"
+#include "tadds/dds/shm.hpp"
 
 namespace tadds::dds {
 
@@ -42,6 +43,12 @@ Participant::Participant(QosProfiles profiles, const std::string& profile, int d
   if (domain_id < 0 || domain_id > 232)
     throw Error(fmt::format("domain id {} out of range 0..232 (RTPS port mapping)", domain_id));
   const fdds::DomainParticipantQos qos = profiles_.participant_qos(profile);
+  const ShmCleanup cleaned = clean_stale_shared_memory();
+  if (cleaned.ports + cleaned.segments > 0)
+    warn(
+        fmt::format("removed {} shared-memory port(s) and {} segment(s) of Fast DDS left in /dev/shm by killed "
+                    "processes (no live process held their locks)",
+                    cleaned.ports, cleaned.segments));
   if (security_enabled(qos)) {
     security_files_ = check_security_files(qos, profile);  // throws naming the file and the reason
     monitor_ = std::make_unique<detail::SecurityMonitor>(std::move(on_security), auth_timeout);
@@ -304,6 +311,11 @@ void ReaderListenerBase::on_subscription_matched(fdds::DataReader*, const fdds::
         s.current_count,
         {},
         fmt::format("topic '{}': reader {} a writer ({} matched)", topic_, up ? "matched" : "lost", s.current_count)});
+}
+
+bool ReaderListenerBase::is_matched(const fdds::InstanceHandle_t& writer) {
+  std::lock_guard<std::mutex> lk(writers_mutex_);
+  return std::any_of(writers_.begin(), writers_.end(), [&](const WriterSeen& w) { return w.handle == writer; });
 }
 
 void ReaderListenerBase::mark_delivered(const fdds::InstanceHandle_t& writer) {

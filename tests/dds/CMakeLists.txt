@@ -8,3 +8,4 @@ tadds_add_test(NAME test_latency_processes SOURCES test_latency_processes.cpp LI
                LABELS dds-latency PROPERTIES RESOURCE_LOCK tadds_latency_dev_shm)
 add_dependencies(test_latency_processes tadds)
 tadds_add_test(NAME test_alignment_node SOURCES test_alignment_node.cpp LIBS tadds_dds tadds_sim LABELS dds)
+tadds_add_test(NAME test_shm_hygiene SOURCES test_shm_hygiene.cpp LIBS tadds_dds LABELS dds)

@@ -682,6 +682,53 @@ TEST(AlignmentNode, RestartedSimuPublisherRestartsItsAlignment) {
   EXPECT_LT(zeta_err_arcmin(run.r, 0, *e).cwiseAbs().maxCoeff(), 3.0);
 }
 
+TEST(AlignmentNode, ASecondWriterOfOneSensorIdIsReportedOnceAndDoesNotResetTheFirst) {
+  const SimRun& run = default_run();
+  const auto t = topics();
+  Node node(t, rd(kImuRel), rd(kNavLossless), inst_of(run.sc, 1e6));
+  auto first = std::make_unique<Publishers>(t, w(kNavLossless), w(kImuRel), std::vector<std::uint32_t>{1});
+  auto second = std::make_unique<Publishers>(t, w(kNavLossless), w(kImuRel), std::vector<std::uint32_t>{1});
+  ASSERT_TRUE(first->simu[1]->writer().wait_for_readers(1, 10s));
+  ASSERT_TRUE(second->simu[1]->writer().wait_for_readers(1, 10s));
+  ASSERT_TRUE(first->mins.writer().wait_for_readers(1, 10s));
+  // Both publish sensor 1 (the second a copy shifted by half a sample, as a second SIMU would).
+  std::size_t k = 0;
+  const auto& imu = run.r.simu[0].imu;
+  std::uint64_t from_second = 0;
+  for (const auto& n : run.r.mins) {
+    while (k < imu.size() && imu[k].stamp_ns < n.stamp_ns) {
+      ASSERT_TRUE(first->simu[1]->publish(imu[k]));
+      if (k % 4 == 0) {
+        core::ImuIncrement copy = imu[k];
+        copy.stamp_ns += 2'500'000;
+        ASSERT_TRUE(second->simu[1]->publish(copy));
+        ++from_second;
+      }
+      ++k;
+    }
+    ASSERT_TRUE(first->mins.publish(n));
+  }
+  ASSERT_TRUE(first->simu[1]->writer().wait_for_acknowledgments(10s));
+  ASSERT_TRUE(second->simu[1]->writer().wait_for_acknowledgments(10s));
+  ASSERT_TRUE(first->mins.writer().wait_for_acknowledgments(10s));
+  ASSERT_TRUE(node.node->wait_idle(10s));
+  node.node->finish();
+  const auto c = node.node->counters();
+  EXPECT_EQ(c.publisher_restarts, 0u);
+  EXPECT_GE(c.duplicate_writer, from_second - 2);  // all but a first few before the first writer's
+  const std::string log = node.log_text();
+  const std::string said = "a second writer publishes sensor_id 1";
+  const auto at = log.find(said);
+  ASSERT_NE(at, std::string::npos) << log.substr(0, 3000);
+  EXPECT_EQ(log.find(said, at + 1), std::string::npos) << "said more than once";
+  EXPECT_NE(log.find("a Fast DDS writer ("), std::string::npos);  // named by GUID
+  const auto e = node.node->latest(1);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_GT(e->imu_samples, static_cast<std::uint64_t>(imu.size()) - 10);  // one alignment, all of the first's
+  EXPECT_TRUE(e->health & pipeline::kHealthConverged);
+  EXPECT_LT(zeta_err_arcmin(run.r, 0, *e).cwiseAbs().maxCoeff(), 3.0);
+}
+
 TEST(AlignmentNode, ResumesFromAnEarlierStateOfTheSameFlightOnly) {
   const SimRun& run = default_run();
   const config::Installation inst = inst_of(run.sc, 1e6);

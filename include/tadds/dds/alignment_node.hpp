@@ -128,16 +128,19 @@ struct AlignmentNodeCounters {
   std::uint64_t unknown_sensor = 0;      ///< ImuSample samples of sensors not aligned here
   std::uint64_t resumed = 0;             ///< sensors resumed from an earlier state
   std::uint64_t publisher_restarts = 0;  ///< sensors whose publisher changed (alignment restarted)
-  std::uint64_t foreign_writer = 0;      ///< ImuSample samples refused: writer not authenticated as the sensor
-  std::uint64_t deadline_missed = 0;     ///< deadline-missed events (IMU and MINS readers)
-  std::uint64_t incompatible_qos = 0;    ///< incompatible-QoS events (any endpoint)
-  std::uint64_t silent_writers = 0;      ///< writers matched 5 s without one readable sample (logged)
-  std::uint64_t samples_lost = 0;        ///< samples reported lost by the readers
-  std::uint64_t samples_rejected = 0;    ///< samples rejected by the readers (resource limits)
-  std::uint64_t liveliness_lost = 0;     ///< liveliness-lost events
-  std::uint64_t states_published = 0;    ///< AlignmentState samples written
-  std::uint64_t write_failures = 0;      ///< AlignmentState writes Fast DDS refused
-  std::size_t queue_high_water = 0;      ///< most samples ever waiting for the worker
+  /// ImuSample samples dropped because another writer publishes the same sensor_id (first writer
+  /// wins while it delivers; another takes over after 1 s of silence of the current)
+  std::uint64_t duplicate_writer = 0;
+  std::uint64_t foreign_writer = 0;    ///< ImuSample samples refused: writer not authenticated as the sensor
+  std::uint64_t deadline_missed = 0;   ///< deadline-missed events (IMU and MINS readers)
+  std::uint64_t incompatible_qos = 0;  ///< incompatible-QoS events (any endpoint)
+  std::uint64_t silent_writers = 0;    ///< writers matched 5 s without one readable sample (logged)
+  std::uint64_t samples_lost = 0;      ///< samples reported lost by the readers
+  std::uint64_t samples_rejected = 0;  ///< samples rejected by the readers (resource limits)
+  std::uint64_t liveliness_lost = 0;   ///< liveliness-lost events
+  std::uint64_t states_published = 0;  ///< AlignmentState samples written
+  std::uint64_t write_failures = 0;    ///< AlignmentState writes Fast DDS refused
+  std::size_t queue_high_water = 0;    ///< most samples ever waiting for the worker
 };
 
 class Participant;

@@ -179,6 +179,8 @@ class ReaderListenerBase : public fdds::DataReaderListener {
   /// each returned once: a writer whose data this reader cannot read (e.g. one offering only the
   /// XCDR2 data representation: Fast DDS 2.9 matches it and drops its samples without a word).
   std::vector<fdds::InstanceHandle_t> silent_writers(std::chrono::steady_clock::duration min_age);
+  /// Whether `writer` is matched now (DataReader::get_matched_publications is unsupported in 2.9).
+  bool is_matched(const fdds::InstanceHandle_t& writer);
 
  protected:
   void emit(EndpointEvent e);
@@ -260,6 +262,7 @@ class Reader : private detail::ReaderListenerBase {
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 
+  using detail::ReaderListenerBase::is_matched;
   using detail::ReaderListenerBase::matched;
   using detail::ReaderListenerBase::silent_writers;
   bool wait_for_writers(std::int32_t n, std::chrono::milliseconds timeout) const {

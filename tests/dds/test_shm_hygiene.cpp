@@ -1,0 +1,62 @@
+// Stale Fast DDS shared-memory files (a killed process's) are removed; live and young ones stay.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <sys/file.h>
+#include <unistd.h>
+#include <utime.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "tadds/dds/shm.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+void touch(const fs::path& p, bool old) {
+  std::ofstream(p) << "x";
+  if (old) {
+    struct utimbuf t {};
+    t.actime = t.modtime = ::time(nullptr) - 3600;
+    ::utime(p.c_str(), &t);
+  }
+}
+
+void make_port(const fs::path& dir, int port, bool old) {
+  const std::string base = "fastrtps_port" + std::to_string(port);
+  touch(dir / base, old);
+  touch(dir / ("sem." + base + "_mutex"), old);
+  touch(dir / (base + "_el"), old);
+}
+
+}  // namespace
+
+TEST(ShmHygiene, RemovesOnlyTheFilesNoLiveProcessHolds) {
+  const fs::path dir = fs::temp_directory_path() / ("tadds_shm_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  make_port(dir, 7411, true);   // stale: old, nobody holds its lock
+  make_port(dir, 7412, true);   // live: locked below
+  make_port(dir, 7413, false);  // just created by a starting process, not yet locked
+  touch(dir / "fastrtps_0123456789abcdef", true);
+  touch(dir / "fastrtps_0123456789abcdef_el", true);  // a stale segment
+  touch(dir / "someone_else_el", true);               // not Fast DDS's
+  const int held = ::open((dir / "fastrtps_port7412_el").c_str(), O_RDONLY);
+  ASSERT_GE(held, 0);
+  ASSERT_EQ(::flock(held, LOCK_EX | LOCK_NB), 0);
+
+  const tadds::dds::ShmCleanup c = tadds::dds::clean_stale_shared_memory(std::chrono::seconds(10), dir.string());
+  EXPECT_EQ(c.ports, 1);
+  EXPECT_EQ(c.segments, 1);
+  EXPECT_FALSE(fs::exists(dir / "fastrtps_port7411"));
+  EXPECT_FALSE(fs::exists(dir / "sem.fastrtps_port7411_mutex"));
+  EXPECT_FALSE(fs::exists(dir / "fastrtps_port7411_el"));
+  EXPECT_FALSE(fs::exists(dir / "fastrtps_0123456789abcdef"));
+  EXPECT_FALSE(fs::exists(dir / "fastrtps_0123456789abcdef_el"));
+  for (const char* kept : {"fastrtps_port7412", "fastrtps_port7412_el", "sem.fastrtps_port7412_mutex",
+                           "fastrtps_port7413", "fastrtps_port7413_el", "someone_else_el"})
+    EXPECT_TRUE(fs::exists(dir / kept)) << kept;
+  ::close(held);
+  fs::remove_all(dir);
+}
