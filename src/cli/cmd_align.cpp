@@ -132,6 +132,8 @@ void register_align(CLI::App& app, Context& ctx) {
   sub->add_option("--duration", o->duration_s, "live: finish and exit after this many seconds (0: until Ctrl-C)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  sub->add_option("--node-name", o->node_name,
+                  "live: this aligner's name in every AlignmentState it publishes (producer; default host:pid)");
   sub->add_option("--mins-source", o->mins_source_id,
                   "live: follow this NavSolution source_id (default: the installation's mins.source_id, else the "
                   "first seen)");

@@ -81,6 +81,7 @@ class AlignLive {
     cfg_.warm_start = warm_start_of(o_, inst_);
     cfg_.resume = o_.resume;
     cfg_.resume_max_age_s = o_.resume_max_age_s;
+    cfg_.node_name = o_.node_name;
     // A restarted aligner resumes from the last complete row of its own state files.
     if (o_.resume && !o_.out_dir.empty()) {
       for (std::uint32_t id : inst_.sensor_ids()) {
@@ -173,11 +174,12 @@ class AlignLive {
     const auto c = node.counters();
     std::cout << fmt::format(
         "tadds align: {} ({}), {} IMU and {} MINS samples taken, {} states published; unknown sensor {}, other MINS "
-        "source {}, publisher restarts {}, duplicate-writer samples dropped {}, resumed {}, deadline missed {}, "
+        "source {}, publisher restarts {}, duplicate-writer samples dropped {}, MINS restarts {}, other aligners {}, "
+        "resumed {}, deadline missed {}, "
         "incompatible QoS {}, samples lost {}\n",
         why, o_.out_dir.empty() ? "no files" : "state files in " + o_.out_dir, c.imu_received, c.nav_received,
-        c.states_published, c.unknown_sensor, c.nav_other_source, c.publisher_restarts, c.duplicate_writer, c.resumed,
-        c.deadline_missed, c.incompatible_qos, c.samples_lost);
+        c.states_published, c.unknown_sensor, c.nav_other_source, c.publisher_restarts, c.duplicate_writer,
+        c.mins_restarts, c.other_aligners, c.resumed, c.deadline_missed, c.incompatible_qos, c.samples_lost);
     if (part.secure()) {
       const auto s = part.security_counters();
       std::cout << fmt::format(

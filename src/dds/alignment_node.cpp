@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <fmt/ostream.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -36,6 +37,7 @@ struct AlignmentNode::Impl {
   struct NavItem {
     core::NavSample s;
     std::uint32_t source_id;
+    fdds::InstanceHandle_t publication;
   };
   struct ImuItem {
     core::ImuIncrement s;
@@ -51,6 +53,7 @@ struct AlignmentNode::Impl {
   struct StateItem {  ///< an AlignmentState on the network (resume)
     pipeline::AlignmentEstimate e;
     fdds::InstanceHandle_t publication;
+    std::string producer;
   };
   struct FinishItem {};
   using Item = std::variant<NavItem, ImuItem, DeadlineItem, StateItem, FinishItem>;
@@ -116,6 +119,10 @@ struct AlignmentNode::Impl {
   std::deque<core::NavSample> nav_history_;
   std::optional<std::uint32_t> mins_source_;
   bool other_source_logged_ = false;
+  std::string node_name_;                            ///< the producer written into every state
+  std::set<fdds::InstanceHandle_t> other_aligners_;  ///< writers of states for our sensors, said once
+  fdds::InstanceHandle_t mins_writer_;               ///< the writer of the MINS solutions followed
+  std::optional<core::TimeNs> last_nav_ns_;          ///< stamp of the last solution followed
   std::int64_t next_deadline_check_ns_ = INT64_MAX;  ///< no later than the earliest node deadline
   /// sensor_identity: verdict per (writer, sensor) once its participant is authenticated; refusals logged once.
   std::map<std::pair<fdds::InstanceHandle_t, std::uint32_t>, bool> writer_verdict_;
@@ -167,6 +174,15 @@ void AlignmentNode::Impl::start() {
   if (!(cfg_.nav_history_s >= 0.0)) throw Error("AlignmentNode: nav_history_s must be >= 0");
   if (!(cfg_.resume_max_age_s > 0.0) || !std::isfinite(cfg_.resume_max_age_s))
     throw Error("AlignmentNode: resume_max_age_s must be finite and > 0");
+  node_name_ = cfg_.node_name;
+  if (node_name_.empty()) {
+    char host[256] = {};
+    ::gethostname(host, sizeof host - 1);
+    node_name_ = fmt::format("{}:{}", host, ::getpid());
+  }
+  if (node_name_.size() > 63)
+    throw Error(fmt::format("AlignmentNode: node name '{}' is longer than 63 characters (AlignmentState.producer)",
+                            node_name_));
   if (cfg_.sensor_identity && !participant_->secure())
     throw Error(
         "AlignmentNode: sensor_identity needs a secure participant created by tadds (a DDS-Security profile): it "
@@ -186,15 +202,15 @@ void AlignmentNode::Impl::start() {
       state_reader_ = std::make_unique<Reader<tadds::AlignmentState>>(
           *participant_, cfg_.topics.alignment, cfg_.profiles.alignment_reader,
           [this](const tadds::AlignmentState& m, const fdds::SampleInfo& info) {
-            enqueue(StateItem{from_msg(m), info.publication_handle});
+            enqueue(StateItem{from_msg(m), info.publication_handle, m.producer().to_string()});
           },
           [this](const EndpointEvent& e) { on_event(e, false); });
     }
     nav_reader_ = std::make_unique<Reader<tadds::NavSolution>>(
         *participant_, cfg_.topics.nav, cfg_.profiles.nav_reader,
-        [this](const tadds::NavSolution& m, const fdds::SampleInfo&) {
+        [this](const tadds::NavSolution& m, const fdds::SampleInfo& info) {
           any_sample_ = true;
-          enqueue(NavItem{from_msg(m), m.source_id()});
+          enqueue(NavItem{from_msg(m), m.source_id(), info.publication_handle});
         },
         [this](const EndpointEvent& e) { on_event(e, false); });
     imu_reader_ = std::make_unique<Reader<tadds::ImuSample>>(
@@ -452,6 +468,16 @@ void AlignmentNode::Impl::new_aligner(std::uint32_t id, Sensor& s, core::TimeNs 
 
 void AlignmentNode::Impl::handle(const StateItem& st) {
   if (st.publication == own_writer_) return;  // our own states
+  if (cfg_.publish_states && aligned_here(st.e.sensor_id) && other_aligners_.insert(st.publication).second) {
+    // Consumers would see every state of this sensor twice, from two filters.
+    log(pipeline::LogLevel::kWarn,
+        fmt::format("alignment node: another aligner ('{}', {}) publishes AlignmentState for sensor {} on '{}', "
+                    "which this node ('{}') aligns and publishes too: give each aligner its own stations "
+                    "(--sensor-id) or run one",
+                    st.producer, writer_origin(st.publication), st.e.sensor_id, cfg_.topics.alignment, node_name_));
+    std::lock_guard<std::mutex> lk(mutex_);
+    ++counters_.other_aligners;
+  }
   auto& slot = network_states_[st.e.sensor_id];
   if (slot.stamp_ns <= st.e.stamp_ns) slot = st.e;
 }
@@ -475,6 +501,26 @@ void AlignmentNode::Impl::handle(const NavItem& n) {
     }
     return;
   }
+  const bool restarted = mins_writer_ != fdds::InstanceHandle_t{} && n.publication != mins_writer_ && last_nav_ns_ &&
+                         n.s.stamp_ns <= *last_nav_ns_;
+  if (restarted) {
+    // A new MINS writer whose time line starts again (a replay restarted without --start-at, a
+    // MINS that lost its time base): followed from its new time line. What was aligned against
+    // the old one cannot be matched against this one: the history goes, every sensor restarts.
+    log(pipeline::LogLevel::kWarn,
+        fmt::format("alignment node: topic '{}': the MINS (source_id {}) restarted with a new time line: {} after "
+                    "{:.3f} s from the previous writer; following it from here, every sensor's alignment restarts",
+                    cfg_.topics.nav, n.source_id, writer_origin(n.publication), core::ns_to_s(*last_nav_ns_)));
+    nav_history_.clear();
+    for (auto it = sensors_.begin(); it != sensors_.end();) {
+      new_aligner(it->first, it->second, n.s.stamp_ns, false);
+      it = it->second.aligner ? std::next(it) : sensors_.erase(it);
+    }
+    std::lock_guard<std::mutex> lk(mutex_);
+    ++counters_.mins_restarts;
+  }
+  mins_writer_ = n.publication;
+  if (!last_nav_ns_ || n.s.stamp_ns > *last_nav_ns_ || restarted) last_nav_ns_ = n.s.stamp_ns;
   // History for sensors that start later: only solutions the Aligner would accept, in order.
   const bool in_order = nav_history_.empty() || n.s.stamp_ns > nav_history_.back().stamp_ns;
   const bool finite = std::isfinite(n.s.lat_rad) && std::isfinite(n.s.lon_rad) && std::isfinite(n.s.h_m) &&
@@ -649,7 +695,11 @@ void AlignmentNode::Impl::publish(std::uint32_t id, const pipeline::AlignmentEst
     it->second.latest = e;
   }
   bool ok = true;
-  if (state_writer_) ok = state_writer_->write(to_msg(e));
+  if (state_writer_) {
+    tadds::AlignmentState m = to_msg(e);
+    m.producer(node_name_);
+    ok = state_writer_->write(m);
+  }
   {
     std::lock_guard<std::mutex> lk(mutex_);
     latest_[id] = e;

@@ -82,7 +82,7 @@ std::string to_text(const tadds::AlignmentState& m) {
   const double ug = 1.0 / tadds::units::kMicroG_mps2;
   const auto& mr = m.mount_rpy_rad();
   return fmt::format(
-      "alignment sensor={} seq={} t={:.3f}s variant={} health={}\n"
+      "alignment sensor={} seq={} t={:.3f}s variant={} health={} producer={}\n"
       "  mounting rpy     = [{:+.4f}, {:+.4f}, {:+.4f}]°\n"
       "  zeta             = {} ± {} arcmin\n"
       "  zeta_stat        = {} ± {} arcmin\n"
@@ -92,16 +92,16 @@ std::string to_text(const tadds::AlignmentState& m) {
       "  lever-arm error  = {} ± {} m\n"
       "  NIS vel/att = {:.2f}/{:.2f}  updates vel/att = {}/{} (rejected {}/{})  imu samples {} gaps {} bad {}  "
       "denoise delay {:.3f}s",
-      m.sensor_id(), m.seq(), t_s(m.stamp_ns()), to_string(m.variant()), health_names(m.health()), mr[0] * kRadToDeg,
-      mr[1] * kRadToDeg, mr[2] * kRadToDeg, vec(m.zeta_rad(), arcmin, "{:+.3f}"),
-      vec(m.zeta_sigma_rad(), arcmin, "{:.3f}"), vec(m.zeta_stat_rad(), arcmin, "{:+.3f}"),
-      vec(m.zeta_stat_sigma_rad(), arcmin, "{:.3f}"), vec(m.phi_rad(), arcmin, "{:+.3f}"),
-      vec(m.phi_sigma_rad(), arcmin, "{:.3f}"), vec(m.gyro_bias_b_radps(), dph, "{:+.3f}"),
-      vec(m.gyro_bias_sigma_b_radps(), dph, "{:.3f}"), vec(m.accel_bias_b_mps2(), ug, "{:+.1f}"),
-      vec(m.accel_bias_sigma_b_mps2(), ug, "{:.1f}"), vec(m.lever_arm_err_a_m(), 1.0, "{:+.3f}"),
-      vec(m.lever_arm_err_sigma_a_m(), 1.0, "{:.3f}"), m.vel_innov_nis(), m.att_innov_nis(), m.vel_updates(),
-      m.att_updates(), m.vel_rejected(), m.att_rejected(), m.imu_samples(), m.imu_gaps(), m.bad_samples(),
-      m.denoise_delay_s());
+      m.sensor_id(), m.seq(), t_s(m.stamp_ns()), to_string(m.variant()), health_names(m.health()),
+      m.producer().to_string(), mr[0] * kRadToDeg, mr[1] * kRadToDeg, mr[2] * kRadToDeg,
+      vec(m.zeta_rad(), arcmin, "{:+.3f}"), vec(m.zeta_sigma_rad(), arcmin, "{:.3f}"),
+      vec(m.zeta_stat_rad(), arcmin, "{:+.3f}"), vec(m.zeta_stat_sigma_rad(), arcmin, "{:.3f}"),
+      vec(m.phi_rad(), arcmin, "{:+.3f}"), vec(m.phi_sigma_rad(), arcmin, "{:.3f}"),
+      vec(m.gyro_bias_b_radps(), dph, "{:+.3f}"), vec(m.gyro_bias_sigma_b_radps(), dph, "{:.3f}"),
+      vec(m.accel_bias_b_mps2(), ug, "{:+.1f}"), vec(m.accel_bias_sigma_b_mps2(), ug, "{:.1f}"),
+      vec(m.lever_arm_err_a_m(), 1.0, "{:+.3f}"), vec(m.lever_arm_err_sigma_a_m(), 1.0, "{:.3f}"), m.vel_innov_nis(),
+      m.att_innov_nis(), m.vel_updates(), m.att_updates(), m.vel_rejected(), m.att_rejected(), m.imu_samples(),
+      m.imu_gaps(), m.bad_samples(), m.denoise_delay_s());
 }
 
 nlohmann::json to_json(const tadds::ImuSample& m) {
@@ -158,7 +158,8 @@ nlohmann::json to_json(const tadds::AlignmentState& m) {
           {"bad_samples", m.bad_samples()},
           {"denoise_delay_s", m.denoise_delay_s()},
           {"health", m.health()},
-          {"health_names", health_names(m.health())}};
+          {"health_names", health_names(m.health())},
+          {"producer", m.producer().to_string()}};
 }
 
 }  // namespace tadds::dds

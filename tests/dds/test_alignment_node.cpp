@@ -10,6 +10,7 @@
 #include <map>
 #include <mutex>
 #include <random>
+#include <set>
 #include <thread>
 
 #include "dds_test_util.hpp"
@@ -727,6 +728,94 @@ TEST(AlignmentNode, ASecondWriterOfOneSensorIdIsReportedOnceAndDoesNotResetTheFi
   EXPECT_GT(e->imu_samples, static_cast<std::uint64_t>(imu.size()) - 10);  // one alignment, all of the first's
   EXPECT_TRUE(e->health & pipeline::kHealthConverged);
   EXPECT_LT(zeta_err_arcmin(run.r, 0, *e).cwiseAbs().maxCoeff(), 3.0);
+}
+
+TEST(AlignmentNode, AMinsRestartedOnANewTimeLineIsFollowedFromThere) {
+  const SimRun& run = default_run();
+  const auto t = topics();
+  Node node(t, rd(kImuRel), rd(kNavLossless), inst_of(run.sc, 1e6));
+  // Publishes the run's MINS and SIMU samples merged by stamp, shifted by `shift_ns`, up to `to_s`.
+  const auto replay = [&](Publishers& p, core::TimeNs shift_ns, double to_s) {
+    std::size_t k = 0;
+    const auto& imu = run.r.simu[0].imu;
+    for (const auto& n0 : run.r.mins) {
+      if (n0.stamp_ns > s_to_ns(to_s)) break;
+      while (k < imu.size() && imu[k].stamp_ns < n0.stamp_ns) {
+        core::ImuIncrement m = imu[k++];
+        m.stamp_ns += shift_ns;
+        ASSERT_TRUE(p.simu[1]->publish(m));
+      }
+      core::NavSample n = n0;
+      n.stamp_ns += shift_ns;
+      ASSERT_TRUE(p.mins.publish(n));
+    }
+    ASSERT_TRUE(p.simu[1]->writer().wait_for_acknowledgments(10s));
+    ASSERT_TRUE(p.mins.writer().wait_for_acknowledgments(10s));
+  };
+  {
+    Publishers first(t, w(kNavLossless), w(kImuRel), std::vector<std::uint32_t>{1});
+    ASSERT_TRUE(first.simu[1]->writer().wait_for_readers(1, 10s));
+    ASSERT_TRUE(first.mins.writer().wait_for_readers(1, 10s));
+    replay(first, 0, 30.0);
+    ASSERT_TRUE(node.node->wait_idle(10s));
+  }
+  ASSERT_TRUE(node.node->latest(1).has_value());
+  // Both roles start again on a time line 1000 s earlier (a replay restarted from another origin).
+  Publishers second(t, w(kNavLossless), w(kImuRel), std::vector<std::uint32_t>{1});
+  ASSERT_TRUE(second.simu[1]->writer().wait_for_readers(1, 10s));
+  ASSERT_TRUE(second.mins.writer().wait_for_readers(1, 10s));
+  replay(second, -s_to_ns(1000.0), 1e9);
+  ASSERT_TRUE(node.node->wait_idle(10s));
+  node.node->finish();
+  EXPECT_EQ(node.node->counters().mins_restarts, 1u);
+  EXPECT_NE(node.log_text().find("restarted with a new time line"), std::string::npos);
+  const auto e = node.node->latest(1);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_GT(e->stamp_ns, run.r.mins.back().stamp_ns - s_to_ns(1001.0));  // states of the new time line, to its end
+  EXPECT_TRUE(e->health & pipeline::kHealthConverged);
+  pipeline::AlignmentEstimate on_truth_time = *e;
+  on_truth_time.stamp_ns += s_to_ns(1000.0);
+  EXPECT_LT(zeta_err_arcmin(run.r, 0, on_truth_time).cwiseAbs().maxCoeff(), 3.0);
+}
+
+TEST(AlignmentNode, EveryStateNamesItsProducerAndASecondAlignerIsWarnedAbout) {
+  const SimRun& run = default_run();
+  const auto t = topics();
+  const auto named = [](const char* name) { return [name](dds::AlignmentNodeConfig& c) { c.node_name = name; }; };
+  Node a(t, rd(kImuRel), rd(kNavLossless), inst_of(run.sc, 1e6), {}, named("aligner-a"));
+  Node b(t, rd(kImuRel), rd(kNavLossless), inst_of(run.sc, 1e6), {}, named("aligner-b"));
+  dds::Participant sub(dds::QosProfiles::load(test::source_qos_file()), "tadds.participant.loopback",
+                       test::test_domain_id());
+  std::mutex mu;
+  std::set<std::string> producers;
+  dds::Reader<tadds::AlignmentState> states(sub, t.alignment, "tadds.alignment.reader",
+                                            [&](const tadds::AlignmentState& m, const dds::fdds::SampleInfo&) {
+                                              std::lock_guard<std::mutex> lk(mu);
+                                              producers.insert(m.producer().to_string());
+                                            });
+  Publishers pub(t, w(kNavLossless), w(kImuRel), std::vector<std::uint32_t>{1});
+  ASSERT_TRUE(pub.simu[1]->writer().wait_for_readers(2, 10s));
+  ASSERT_TRUE(pub.mins.writer().wait_for_readers(2, 10s));
+  PublishPlan plan;
+  plan.to_s = 20.0;
+  publish(pub, run.r, plan);
+  ASSERT_TRUE(pub.simu[1]->writer().wait_for_acknowledgments(10s));
+  ASSERT_TRUE(pub.mins.writer().wait_for_acknowledgments(10s));
+  ASSERT_TRUE(
+      wait_until([&] { return a.node->counters().other_aligners > 0 && b.node->counters().other_aligners > 0; }, 10s));
+  ASSERT_TRUE(a.node->wait_idle(10s));
+  ASSERT_TRUE(b.node->wait_idle(10s));
+  EXPECT_EQ(a.node->counters().other_aligners, 1u);  // said once, however many states
+  EXPECT_EQ(b.node->counters().other_aligners, 1u);
+  EXPECT_NE(a.log_text().find("another aligner ('aligner-b'"), std::string::npos) << a.log_text();
+  EXPECT_NE(b.log_text().find("another aligner ('aligner-a'"), std::string::npos) << b.log_text();
+  ASSERT_TRUE(wait_until(
+      [&] {
+        std::lock_guard<std::mutex> lk(mu);
+        return producers.size() == 2;
+      },
+      10s));
+  EXPECT_EQ(producers, (std::set<std::string>{"aligner-a", "aligner-b"}));
 }
 
 TEST(AlignmentNode, ResumesFromAnEarlierStateOfTheSameFlightOnly) {

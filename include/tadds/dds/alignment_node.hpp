@@ -75,6 +75,9 @@ std::string sensor_filter_expression(std::vector<std::uint32_t> ids);
 struct AlignmentNodeConfig {
   TopicNames topics;
   ProfileNames profiles;
+  /// Written into every AlignmentState (its `producer`), so that consumers, and other aligners,
+  /// can tell who produced a state ("": <host name>:<pid>). At most 63 characters.
+  std::string node_name;
   /// What the filter knows: the MINS and the SIMU stations (config/installation.hpp).
   config::Installation installation;
   /// The stations aligned here (empty: every station of the installation). When given, the IMU
@@ -131,6 +134,11 @@ struct AlignmentNodeCounters {
   /// ImuSample samples dropped because another writer publishes the same sensor_id (first writer
   /// wins while it delivers; another takes over after 1 s of silence of the current)
   std::uint64_t duplicate_writer = 0;
+  /// MINS writers that started a new time line (stamps before the last followed): every sensor's
+  /// alignment restarted from there
+  std::uint64_t mins_restarts = 0;
+  /// other aligners seen publishing states for sensors this node aligns (warned once each)
+  std::uint64_t other_aligners = 0;
   std::uint64_t foreign_writer = 0;    ///< ImuSample samples refused: writer not authenticated as the sensor
   std::uint64_t deadline_missed = 0;   ///< deadline-missed events (IMU and MINS readers)
   std::uint64_t incompatible_qos = 0;  ///< incompatible-QoS events (any endpoint)
