@@ -17,3 +17,9 @@ target_link_libraries(tadds_fault_shim PRIVATE ${CMAKE_DL_LIBS})
 tadds_add_test(NAME test_cli_faults SOURCES test_cli_faults.cpp LIBS tadds_core LABELS cli)
 target_compile_definitions(test_cli_faults PRIVATE TADDS_FAULT_SHIM="$<TARGET_FILE:tadds_fault_shim>")
 add_dependencies(test_cli_faults tadds tadds_fault_shim)
+if(TADDS_WITH_DDS)
+  # kill -9 and restart of every role as processes (about 1 min): one at a time with the e2e tests.
+  tadds_add_test(NAME test_soak SOURCES test_soak.cpp LIBS tadds_core LABELS soak
+                 PROPERTIES RESOURCE_LOCK tadds_e2e_processes TIMEOUT 300)
+  add_dependencies(test_soak tadds)
+endif()

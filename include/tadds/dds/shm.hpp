@@ -16,7 +16,7 @@ struct ShmCleanup {
   int segments = 0;  ///< stale segments removed (2 files each)
 };
 
-ShmCleanup clean_stale_shared_memory(std::chrono::seconds min_age = std::chrono::seconds(10),
+ShmCleanup clean_stale_shared_memory(std::chrono::seconds min_age = std::chrono::seconds(2),
                                      const std::string& dir = "/dev/shm");
 
 }  // namespace tadds::dds
