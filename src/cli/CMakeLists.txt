@@ -6,6 +6,7 @@ add_executable(tadds
   cmd_denoise.cpp
   cmd_align.cpp
   cmd_montecarlo.cpp
+  cmd_evaluate.cpp
   cmd_latency.cpp
   signals.cpp
   supervisor.cpp
@@ -13,7 +14,8 @@ add_executable(tadds
   align_common.cpp
   scripts.cpp
   dds_options.cpp)
-target_link_libraries(tadds PRIVATE tadds_core tadds_latency CLI11::CLI11 fmt::fmt spdlog::spdlog tadds_warnings)
+target_link_libraries(tadds PRIVATE tadds_core tadds_latency CLI11::CLI11 fmt::fmt spdlog::spdlog
+  nlohmann_json::nlohmann_json tadds_warnings)
 target_compile_definitions(tadds PRIVATE TADDS_SOURCE_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")
 # Every command file includes CLI11 (header-only: ~4 s of parsing each), spdlog and most Fast DDS:
 # compiled as a few unity batches they are parsed once per batch instead of once per file.

@@ -16,6 +16,7 @@ void register_navigate(CLI::App& app, Context& ctx);
 void register_denoise(CLI::App& app, Context& ctx);
 void register_align(CLI::App& app, Context& ctx);
 void register_montecarlo(CLI::App& app, Context& ctx);
+void register_evaluate(CLI::App& app, Context& ctx);
 void register_mins(CLI::App& app, Context& ctx);
 void register_simu(CLI::App& app, Context& ctx);
 void register_run(CLI::App& app, Context& ctx);

@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
   register_denoise(app, ctx);
   register_align(app, ctx);
   register_montecarlo(app, ctx);
+  register_evaluate(app, ctx);
   register_mins(app, ctx);
   register_simu(app, ctx);
   register_run(app, ctx);

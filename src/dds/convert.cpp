@@ -51,7 +51,7 @@ tadds::ImuSample to_msg(const core::ImuIncrement& s, std::uint32_t sensor_id) {
 core::ImuIncrement from_msg(const tadds::ImuSample& m) {
   core::ImuIncrement s;
   s.stamp_ns = m.stamp_ns();
-  s.dt_s = static_cast<double>(m.interval_ns()) * 1e-9;
+  s.dt_s = core::ns_to_s(m.interval_ns());
   s.dtheta_b_rad = vec(m.dtheta_b());
   s.dv_b_mps = vec(m.dv_b());
   s.seq = m.seq();

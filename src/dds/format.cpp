@@ -22,7 +22,7 @@ core::Vec3 rpy_deg(const std::array<double, 4>& q) {
 }
 
 double t_s(std::int64_t ns) {
-  return static_cast<double>(ns) * 1e-9;
+  return static_cast<double>(ns) / 1e9;
 }
 
 }  // namespace

@@ -167,6 +167,19 @@ void Scenario::validate() const {
       if (!(v >= 0.0) || !std::isfinite(v)) fail(at + ": sensor error levels must be finite and >= 0");
     if ((ss.accel_bias_mps2 && !finite3(*ss.accel_bias_mps2)) || (ss.gyro_bias_radps && !finite3(*ss.gyro_bias_radps)))
       fail(at + ": fixed biases must be finite");
+    for (const ChannelDisturbance* d : {&ss.disturbance.gyro, &ss.disturbance.accel}) {
+      const double max_si =
+          d == &ss.disturbance.gyro ? core::limits::kMaxRate_radps : core::limits::kMaxSpecificForce_mps2;
+      for (const auto& t : d->tones)
+        if (!(t.frequency_hz > 0.0 && t.frequency_hz <= s.rate_hz / 2.0) || !(t.amplitude.minCoeff() >= 0.0) ||
+            !(t.amplitude.maxCoeff() <= max_si))
+          fail(at +
+               ": sensor disturbance tones need a frequency in (0, rate/2] and amplitudes within the physical limits");
+      for (const auto& b : d->bands)
+        if (!(b.lo_hz >= 0.0 && b.hi_hz > b.lo_hz && b.hi_hz <= s.rate_hz / 2.0) || !(b.rms.minCoeff() >= 0.0) ||
+            !(b.rms.maxCoeff() <= max_si))
+          fail(at + ": sensor disturbance bands need 0 <= lo_hz < hi_hz <= rate/2 and rms within the physical limits");
+    }
     const FlexureSpec& f = s.flexure;
     for (int ax = 0; ax < 3; ++ax) {
       if (!(f.angular_sigma_rad[ax] >= 0.0) || !(f.linear_sigma_m[ax] >= 0.0))
@@ -264,9 +277,62 @@ class Reader {
     return s;
   }
 
+  /// One channel's sensor-level disturbance: tones and bands, amplitudes in `unit` (dps or mps2,
+  /// times `scale` to SI), each checked against the physical limit and the Nyquist frequency.
+  ChannelDisturbance disturbance(const YAML::Node& n, const std::string& p, const std::string& unit, double scale,
+                                 double max_si, double rate_hz) const {
+    r_.check_keys(n, p, {"tones", "bands"});
+    ChannelDisturbance d;
+    const auto amplitude = [&](const YAML::Node& m, const std::string& q, const std::string& key) {
+      if (!m[key]) r_.fail(m, q, "missing key '" + key + "'");
+      const Vec3 v = r_.get3(m, q, key, Vec3::Zero()) * scale;
+      if (!(v.minCoeff() >= 0.0) || !(v.maxCoeff() <= max_si))
+        r_.fail(m[key], YamlReader::join(q, key),
+                fmt::format("must be in [0, {:g}] {} per axis", max_si / scale, unit == "dps" ? "deg/s" : "m/s^2"));
+      return v;
+    };
+    const auto frequency = [&](const YAML::Node& m, const std::string& q, const std::string& key, bool zero_ok) {
+      if (!m[key]) r_.fail(m, q, "missing key '" + key + "'");
+      const double f = r_.get(m, q, key, 0.0);
+      if (!((zero_ok ? f >= 0.0 : f > 0.0) && f <= rate_hz / 2.0))
+        r_.fail(m[key], YamlReader::join(q, key),
+                fmt::format("{:g} Hz must be in {}0, rate/2 = {:g}] Hz (what the SIMU's samples can carry)", f,
+                            zero_ok ? "[" : "(", rate_hz / 2.0));
+      return f;
+    };
+    if (const YAML::Node tl = n["tones"]) {
+      if (!tl.IsSequence())
+        r_.fail(tl, YamlReader::join(p, "tones"), "expected a list of {frequency_hz, amplitude_" + unit + "}");
+      for (std::size_t i = 0; i < tl.size(); ++i) {
+        const std::string q = fmt::format("{}.tones[{}]", p, i);
+        r_.check_keys(tl[i], q, {"frequency_hz", "amplitude_" + unit});
+        ChannelDisturbance::Tone t;
+        t.frequency_hz = frequency(tl[i], q, "frequency_hz", false);
+        t.amplitude = amplitude(tl[i], q, "amplitude_" + unit);
+        d.tones.push_back(t);
+      }
+    }
+    if (const YAML::Node bl = n["bands"]) {
+      if (!bl.IsSequence())
+        r_.fail(bl, YamlReader::join(p, "bands"), "expected a list of {lo_hz, hi_hz, rms_" + unit + "}");
+      for (std::size_t i = 0; i < bl.size(); ++i) {
+        const std::string q = fmt::format("{}.bands[{}]", p, i);
+        r_.check_keys(bl[i], q, {"lo_hz", "hi_hz", "rms_" + unit});
+        ChannelDisturbance::Band b;
+        b.lo_hz = frequency(bl[i], q, "lo_hz", true);
+        b.hi_hz = frequency(bl[i], q, "hi_hz", false);
+        if (!(b.hi_hz > b.lo_hz)) r_.fail(bl[i]["hi_hz"], q + ".hi_hz", "must be above lo_hz");
+        b.rms = amplitude(bl[i], q, "rms_" + unit);
+        d.bands.push_back(b);
+      }
+    }
+    return d;
+  }
+
   StationTruth truth(const YAML::Node& n, const std::string& p, const config::Installation& inst) const {
     r_.check_keys(n, p,
-                  {"sensor_id", "time_offset_s", "misalignment_deg", "lever_arm_error_m", "sensors", "structure"});
+                  {"sensor_id", "time_offset_s", "misalignment_deg", "lever_arm_error_m", "sensors",
+                   "sensor_disturbance", "structure"});
     if (!n["sensor_id"]) r_.fail(n, p, "missing key 'sensor_id' (the installation station this truth belongs to)");
     StationTruth t;
     t.sensor_id = r_.get_uint32(n, p, "sensor_id", 0);
@@ -307,6 +373,18 @@ class Reader {
       e.gyro_scale_sigma = r_.getu(ss, q, "gyro_scale_factor_ppm", e.gyro_scale_sigma, 1e-6);
       e.accel_quantum_mps = r_.get(ss, q, "accel_quantum_mps", e.accel_quantum_mps);
       e.gyro_quantum_rad = r_.get(ss, q, "gyro_quantum_rad", e.gyro_quantum_rad);
+      t.sensors = e;
+    }
+    if (const YAML::Node sd = n["sensor_disturbance"]) {
+      const std::string q = YamlReader::join(p, "sensor_disturbance");
+      r_.check_keys(sd, q, {"gyro", "accel"});
+      SensorSpec e = t.sensors ? *t.sensors : SensorSpec::of(st->grade);
+      if (sd["gyro"])
+        e.disturbance.gyro = disturbance(sd["gyro"], YamlReader::join(q, "gyro"), "dps", kDegToRad,
+                                         core::limits::kMaxRate_radps, st->rate_hz);
+      if (sd["accel"])
+        e.disturbance.accel = disturbance(sd["accel"], YamlReader::join(q, "accel"), "mps2", 1.0,
+                                          core::limits::kMaxSpecificForce_mps2, st->rate_hz);
       t.sensors = e;
     }
     if (const YAML::Node x = n["structure"]) {
@@ -434,6 +512,32 @@ void emit3(YAML::Emitter& e, const char* key, const Vec3& v, double scale = 1.0)
     << v.z() / scale << YAML::EndSeq;
 }
 
+void emit_disturbance(YAML::Emitter& e, const char* key, const ChannelDisturbance& d, const std::string& unit,
+                      double scale) {
+  if (d.empty()) return;
+  e << YAML::Key << key << YAML::Value << YAML::BeginMap;
+  if (!d.tones.empty()) {
+    e << YAML::Key << "tones" << YAML::Value << YAML::BeginSeq;
+    for (const auto& t : d.tones) {
+      e << YAML::Flow << YAML::BeginMap << YAML::Key << "frequency_hz" << YAML::Value << t.frequency_hz;
+      emit3(e, ("amplitude_" + unit).c_str(), t.amplitude, scale);
+      e << YAML::EndMap;
+    }
+    e << YAML::EndSeq;
+  }
+  if (!d.bands.empty()) {
+    e << YAML::Key << "bands" << YAML::Value << YAML::BeginSeq;
+    for (const auto& b : d.bands) {
+      e << YAML::Flow << YAML::BeginMap << YAML::Key << "lo_hz" << YAML::Value << b.lo_hz << YAML::Key << "hi_hz"
+        << YAML::Value << b.hi_hz;
+      emit3(e, ("rms_" + unit).c_str(), b.rms, scale);
+      e << YAML::EndMap;
+    }
+    e << YAML::EndSeq;
+  }
+  e << YAML::EndMap;
+}
+
 }  // namespace
 
 std::string scenario_to_yaml(const Scenario& s) {
@@ -523,6 +627,12 @@ std::string scenario_to_yaml(const Scenario& s) {
     e << YAML::Key << "accel_quantum_mps" << YAML::Value << ss.accel_quantum_mps;
     e << YAML::Key << "gyro_quantum_rad" << YAML::Value << ss.gyro_quantum_rad;
     e << YAML::EndMap;
+    if (!ss.disturbance.empty()) {
+      e << YAML::Key << "sensor_disturbance" << YAML::Value << YAML::BeginMap;
+      emit_disturbance(e, "gyro", ss.disturbance.gyro, "dps", kDegToRad);
+      emit_disturbance(e, "accel", ss.disturbance.accel, "mps2", 1.0);
+      e << YAML::EndMap;
+    }
     e << YAML::Key << "structure" << YAML::Value << YAML::BeginMap;
     e << YAML::Key << "model" << YAML::Value << (u.flexure.rigid() ? "rigid" : "flexible");
     if (!u.flexure.rigid()) config::detail::emit_flexure_keys(e, u.flexure);

@@ -105,6 +105,7 @@ enum SimuStreamId : std::uint64_t {
   kLinearFlexure,
   kAngularVibration,
   kLinearVibration,
+  kSensorDisturbance,  // last: the draws of the streams before it do not depend on it
 };
 enum MinsStreamId : std::uint64_t { kMinsAttitude = 0, kMinsVelocity, kMinsPosition, kMinsRate, kMinsAccel };
 
@@ -337,6 +338,46 @@ double quantise(double v, double q, double& residual) {
   return out;
 }
 
+/// A sensor-level disturbance (ChannelDisturbance) as a sum of sinusoids per axis: each tone one,
+/// each band kBandLines of equal amplitude at stratified random frequencies across it (a flat
+/// spectrum of the band's rms, nothing outside it), every phase random. The increment over an
+/// interval is the exact integral of the sum.
+class Disturbance {
+ public:
+  static constexpr int kBandLines = 64;
+
+  Disturbance(const ChannelDisturbance& d, Rng& r) {
+    constexpr double kTwoPi = 2.0 * units::kPi;
+    for (const auto& t : d.tones)
+      for (int i = 0; i < 3; ++i)
+        if (t.amplitude[i] != 0.0) lines_[i].push_back({kTwoPi * t.frequency_hz, t.amplitude[i], kTwoPi * r.uniform()});
+    for (const auto& b : d.bands)
+      for (int i = 0; i < 3; ++i) {
+        if (b.rms[i] == 0.0) continue;
+        const double amp = b.rms[i] * std::sqrt(2.0 / kBandLines);
+        for (int j = 0; j < kBandLines; ++j) {
+          const double f = b.lo_hz + (j + r.uniform()) * (b.hi_hz - b.lo_hz) / kBandLines;
+          lines_[i].push_back({kTwoPi * f, amp, kTwoPi * r.uniform()});
+        }
+      }
+  }
+  bool empty() const { return lines_[0].empty() && lines_[1].empty() && lines_[2].empty(); }
+  /// ∫ over [ta, tb] of the disturbance, per axis.
+  Vec3 integral(double ta, double tb) const {
+    Vec3 v = Vec3::Zero();
+    for (int i = 0; i < 3; ++i)
+      for (const Line& l : lines_[i])
+        v[i] += l.amp / l.w * (std::cos(l.w * ta + l.phase) - std::cos(l.w * tb + l.phase));
+    return v;
+  }
+
+ private:
+  struct Line {
+    double w, amp, phase;  // [rad/s], [unit of the channel], [rad]
+  };
+  std::array<std::vector<Line>, 3> lines_;
+};
+
 void run_simu(const Trajectory& traj, const SimuModel& m, std::uint64_t seed, const SimOptions& opt, SimuStream& out) {
   const SimuSpec& spec = m.spec;
   out.spec = spec;
@@ -364,6 +405,8 @@ void run_simu(const Trajectory& traj, const SimuModel& m, std::uint64_t seed, co
   const double ng = spec.sensors.gyro_noise_radps_rthz * std::sqrt(T);
   const double na = spec.sensors.accel_noise_mps2_rthz * std::sqrt(T);
   Vec3 res_g = Vec3::Zero(), res_a = Vec3::Zero();
+  Rng rd = stream(seed, owner, kSensorDisturbance);
+  const Disturbance dist_g(spec.sensors.disturbance.gyro, rd), dist_a(spec.sensors.disturbance.accel, rd);
   for (std::size_t k = 1; k <= m.n; ++k) {
     const double ta = m.grid_time(k - 1), tb = m.grid_time(k);
     const SimuPoint cur = simu_point(traj, m, tb);
@@ -377,9 +420,11 @@ void run_simu(const Trajectory& traj, const SimuModel& m, std::uint64_t seed, co
 
     core::ImuIncrement meas = ideal;
     const Vec3 zg = rg.normal3(), za = ra.normal3();
+    const Vec3 dg = dist_g.empty() ? Vec3::Zero() : dist_g.integral(ta, tb);
+    const Vec3 da = dist_a.empty() ? Vec3::Zero() : dist_a.integral(ta, tb);
     for (int i = 0; i < 3; ++i) {
-      const double g = (1.0 + m.sg[i]) * ideal.dtheta_b_rad[i] + m.bg[i] * T + ng * zg[i];
-      const double a = (1.0 + m.sa[i]) * ideal.dv_b_mps[i] + m.ba[i] * T + na * za[i];
+      const double g = (1.0 + m.sg[i]) * ideal.dtheta_b_rad[i] + m.bg[i] * T + ng * zg[i] + dg[i];
+      const double a = (1.0 + m.sa[i]) * ideal.dv_b_mps[i] + m.ba[i] * T + na * za[i] + da[i];
       meas.dtheta_b_rad[i] = quantise(g, spec.sensors.gyro_quantum_rad, res_g[i]);
       meas.dv_b_mps[i] = quantise(a, spec.sensors.accel_quantum_mps, res_a[i]);
     }

@@ -1,4 +1,4 @@
 # study/: the Monte Carlo study.
 tadds_module(study
-  SOURCES montecarlo.cpp
+  SOURCES montecarlo.cpp evaluate.cpp
   DEPS base config filter pipeline sim)

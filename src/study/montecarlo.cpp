@@ -12,6 +12,7 @@
 #include "tadds/core/rotations.hpp"
 #include "tadds/filter/stats.hpp"
 #include "tadds/sim/simulate.hpp"
+#include "tadds/study/evaluate.hpp"
 
 namespace tadds::study {
 
@@ -76,14 +77,16 @@ void run_variant(const MonteCarloConfig& cfg, const VariantSpec& v, const sim::S
     out.t_s.push_back(t);
     out.phi_err.push_back(phi);
     out.phi_sig.push_back(e.phi_sigma_rad);
-    out.zeta_err.push_back(zeta_true - e.zeta_rad);
-    out.zeta_stat_err.push_back(tr.zeta_stat_rad - e.zeta_stat_rad);
-    out.zeta_sig.push_back(e.zeta_sigma_rad);
-    out.zeta_stat_sig.push_back(e.zeta_stat_sigma_rad);
-    out.gyro_err.push_back(tr.gyro_bias_radps - e.gyro_bias_b_radps);
-    out.gyro_sig.push_back(e.gyro_bias_sigma_b_radps);
-    out.accel_err.push_back(tr.accel_bias_mps2 - e.accel_bias_b_mps2);
-    out.accel_sig.push_back(e.accel_bias_sigma_b_mps2);
+    // the errors as `tadds evaluate` scores them (study/evaluate.hpp)
+    const auto push = [&](Scored q, std::vector<Vec3>& err, std::vector<Vec3>& sig) {
+      const AxisError x = error_of(q, e, tr);
+      err.push_back(x.err);
+      sig.push_back(x.sigma);
+    };
+    push(Scored::kZeta, out.zeta_err, out.zeta_sig);
+    push(Scored::kZetaStat, out.zeta_stat_err, out.zeta_stat_sig);
+    push(Scored::kGyroBias, out.gyro_err, out.gyro_sig);
+    push(Scored::kAccelBias, out.accel_err, out.accel_sig);
     out.vel_err.push_back(s.nav.vel_n_mps - tr.vel_n_mps);
     out.vel_sig.push_back(e.vel_err_sigma_n_mps);
     // NEES over the model's own states (truth minus estimate, common order)

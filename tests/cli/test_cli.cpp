@@ -40,8 +40,8 @@ Result run(const std::string& args) {
 TEST(Cli, HelpListsEverySubcommand) {
   const auto r = run("--help");
   EXPECT_EQ(r.status, 0) << r.out;
-  for (const char* cmd :
-       {"simulate", "navigate", "denoise", "mins", "simu", "align", "run", "montecarlo", "latency", "echo", "selftest"})
+  for (const char* cmd : {"simulate", "navigate", "denoise", "mins", "simu", "align", "run", "montecarlo", "evaluate",
+                          "latency", "echo", "selftest"})
     EXPECT_NE(r.out.find(std::string("  ") + cmd + " "), std::string::npos) << cmd << "\n" << r.out;
 }
 

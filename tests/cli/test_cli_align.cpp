@@ -1,4 +1,5 @@
 // tadds align --offline and tadds montecarlo, run as the user runs them.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -18,8 +19,11 @@
 #include "tadds/io/csv.hpp"
 #include "tadds/io/imu_csv.hpp"
 #include "tadds/io/nav_csv.hpp"
+#include "tadds/io/sim_csv.hpp"
+#include "tadds/io/state_csv.hpp"
 #include "tadds/pipeline/aligner.hpp"
 #include "tadds/sim/simulate.hpp"
+#include "tadds/study/evaluate.hpp"
 
 using namespace tadds;
 namespace fs = std::filesystem;
@@ -321,4 +325,32 @@ TEST(CliMonteCarlo, SameBytesWhateverTheThreadCountAndPlotsDrawn) {
     EXPECT_EQ(slurp(a / png).substr(1, 3), "PNG");
   }
   EXPECT_FALSE(fs::exists(b / "nees.png"));
+}
+
+TEST(CliEvaluate, ScoresAStateFileAsTheLibraryDoes) {
+  const Files& f = files();
+  const fs::path truth = f.dir / "simu_1_truth.csv", states = f.dir / "state_eval.csv";
+  io::write_simu_truth_csv(truth.string(), f.sim.simu[0].initial, f.sim.simu[0].truth);
+  ASSERT_EQ(run("align --offline --mins " + f.nav.string() + " --simu " + f.imu.string() + " --out " + states.string() +
+                " --installation " + f.installation_file.string())
+                .rc,
+            0);
+  const Cmd c = run("evaluate --states " + states.string() + " --truth " + truth.string() + " --at 20,40 --format csv");
+  ASSERT_EQ(c.rc, 0) << c.out;
+  study::EvalRun r{states.string(), io::read_state_csv(states.string(), 1), io::read_simu_truth_csv(truth.string())};
+  const auto rows = study::evaluate({r}, {20.0, 40.0});
+  // every row of the library's result is a line of the command's CSV (errors in arcmin here)
+  for (const auto& row : rows) {
+    if (row.quantity != study::Scored::kZetaStat) continue;
+    const std::string start =
+        fmt::format("zeta_stat,{},1,arcmin,{},", row.t_s, row.mean.x() * (1.0 / units::kArcminToRad));
+    EXPECT_NE(c.out.find(start), std::string::npos) << start << "\n" << c.out;
+  }
+  const Cmd text = run("evaluate --states " + states.string() + " --truth " + truth.string() + " --at 40");
+  ASSERT_EQ(text.rc, 0) << text.out;
+  EXPECT_NE(text.out.find("zeta_stat"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("NEES"), std::string::npos) << text.out;
+  const Cmd late = run("evaluate --states " + states.string() + " --truth " + truth.string() + " --at 400");
+  EXPECT_EQ(late.rc, 1);
+  EXPECT_NE(late.out.find("no state within 0.5 s of t = 400 s"), std::string::npos) << late.out;
 }

@@ -195,6 +195,7 @@ TEST(CliFaults, AKilledWriterLeavesOnlyCompleteFilesUnderTheirNames) {
   const Cmd c = run("simulate --quiet --out " + out.string());
   ASSERT_EQ(c.rc, 0) << c.out;
   EXPECT_EQ(temporaries_in(out), 0U);
+  EXPECT_NE(c.out.find("MB of files to write into"), std::string::npos) << c.out;  // the size, said up front
 }
 
 TEST(CliFaults, AScenarioTooLargeToSimulateIsRefusedByItsField) {

@@ -18,8 +18,10 @@ using Quat = Eigen::Quaterniond;
 /// Nanoseconds on the common time base.
 using TimeNs = std::int64_t;
 
+/// The double nearest t_ns / 1e9 (a correctly rounded division: 30 s prints as 30, where a
+/// product with the inexact 1e-9 gives 30.000000000000004).
 inline constexpr double ns_to_s(TimeNs t_ns) {
-  return static_cast<double>(t_ns) * 1e-9;
+  return static_cast<double>(t_ns) / 1e9;
 }
 /// Seconds (e.g. as read from a file) to ns, rounded to the nearest ns.
 inline TimeNs s_to_ns(double t_s) {

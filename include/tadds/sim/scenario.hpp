@@ -33,6 +33,30 @@ using config::FlexureSpec;
 using config::VibrationMode;
 using config::VibrationSpec;
 
+/// A disturbance of one sensor channel's output that is not motion: the true attitude and velocity
+/// do not follow it (sensor-internal resonance, mount pickup the sensor measures but the body does
+/// not make; docs/simulation.md). On the rate [rad/s] (gyros) or the specific force [m/s²]
+/// (accelerometers), per axis; the increments carry its exact integral over each interval.
+struct ChannelDisturbance {
+  struct Tone {
+    double frequency_hz = 0.0;
+    Vec3 amplitude = Vec3::Zero();  ///< peak amplitude per axis; phase drawn per run
+  };
+  struct Band {
+    double lo_hz = 0.0, hi_hz = 0.0;
+    Vec3 rms = Vec3::Zero();  ///< rms per axis of noise with a flat spectrum in [lo_hz, hi_hz]
+  };
+  std::vector<Tone> tones;
+  std::vector<Band> bands;
+  bool empty() const { return tones.empty() && bands.empty(); }
+};
+
+struct SensorDisturbance {
+  ChannelDisturbance gyro;   ///< on the angular rate [rad/s]
+  ChannelDisturbance accel;  ///< on the specific force [m/s²]
+  bool empty() const { return gyro.empty() && accel.empty(); }
+};
+
 /// The true SIMU inertial sensor errors, SI: biases are random constants drawn per run with these
 /// standard deviations (unless a fixed value is given), white noise densities are per axis.
 struct SensorSpec {
@@ -46,6 +70,7 @@ struct SensorSpec {
   double gyro_scale_sigma = 0.0;
   double accel_quantum_mps = 0.0;  ///< dv quantisation step (0: none); residual carried to the next sample
   double gyro_quantum_rad = 0.0;   ///< dtheta quantisation step (0: none)
+  SensorDisturbance disturbance;   ///< sensor-level vibration (none by default)
 
   /// The error levels of a sensor grade (no fixed biases).
   static SensorSpec of(const config::SensorGrade& g);

@@ -1,0 +1,147 @@
+// tadds evaluate: alignment state files scored against the simulator's truth (study/evaluate.hpp):
+// per quantity and axis the mean error (truth − estimate), the RMS over the runs, the filter's
+// RMS 1σ, RMS/σ and the mean NEES, at chosen times, as a text table, CSV or JSON.
+//   tadds evaluate --states run1/align_1.csv run2/align_1.csv
+//                  --truth run1/simu_1_truth.csv run2/simu_1_truth.csv --at 30,90
+#include <fmt/format.h>
+
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "tadds/core/error.hpp"
+#include "tadds/core/files.hpp"
+#include "tadds/core/units.hpp"
+#include "tadds/io/sim_csv.hpp"
+#include "tadds/io/state_csv.hpp"
+#include "tadds/study/evaluate.hpp"
+
+namespace tadds::cli {
+namespace {
+
+struct EvaluateOptions {
+  std::vector<std::string> states, truth;
+  std::vector<double> at_s;
+  std::uint32_t sensor_id = 1;
+  double max_gap_s = 0.5;
+  std::string format = "text", out;
+};
+
+/// Factor from SI to the unit the table prints each quantity in, and that unit.
+std::pair<double, const char*> unit_of(study::Scored q) {
+  switch (q) {
+    case study::Scored::kPhi:
+    case study::Scored::kZeta:
+    case study::Scored::kZetaStat:
+      return {1.0 / units::kArcminToRad, "arcmin"};
+    case study::Scored::kGyroBias:
+      return {1.0 / units::kDegPerHour_radps, "deg/h"};
+    case study::Scored::kAccelBias:
+      return {1.0 / units::kMicroG_mps2, "ug"};
+    case study::Scored::kLeverArm:
+      return {1.0, "m"};
+  }
+  return {1.0, ""};
+}
+
+std::string as_text(const std::vector<study::EvalRow>& rows) {
+  std::string s =
+      fmt::format("{:<11} {:>8} {:>4} {:>8}  {:>28}  {:>28}  {:>28}  {:>20}  {:>6}\n", "quantity", "t_s", "runs",
+                  "unit", "mean error x y z", "RMS x y z", "RMS sigma x y z", "RMS/sigma x y z", "NEES");
+  for (const auto& r : rows) {
+    const auto [k, unit] = unit_of(r.quantity);
+    const auto v = [&](const core::Vec3& x, double f) {
+      return fmt::format("{:9.4g}{:9.4g}{:9.4g}", x.x() * f, x.y() * f, x.z() * f);
+    };
+    s += fmt::format("{:<11} {:>8g} {:>4} {:>8}  {:>28}  {:>28}  {:>28}  {:6.2f}{:6.2f}{:6.2f}  {:>6.2f}\n",
+                     study::name_of(r.quantity), r.t_s, r.runs, unit, v(r.mean, k), v(r.rms, k), v(r.sigma_rms, k),
+                     r.rms_over_sigma.x(), r.rms_over_sigma.y(), r.rms_over_sigma.z(), r.nees_mean);
+  }
+  return s + "NEES: mean over the runs of sum((error/sigma)^2), 3 dof (95 % band for N runs: chi2(3N)/N)\n";
+}
+
+std::string as_csv(const std::vector<study::EvalRow>& rows) {
+  std::string s = "quantity,t_s,runs,unit";
+  for (const char* w : {"mean", "rms", "sigma_rms", "rms_over_sigma"})
+    for (const char* a : {"x", "y", "z"}) s += fmt::format(",{}_{}", w, a);
+  s += ",nees_mean\n";
+  for (const auto& r : rows) {
+    const auto [k, unit] = unit_of(r.quantity);
+    s += fmt::format("{},{},{},{}", study::name_of(r.quantity), r.t_s, r.runs, unit);
+    for (const core::Vec3* x : {&r.mean, &r.rms, &r.sigma_rms})
+      s += fmt::format(",{},{},{}", x->x() * k, x->y() * k, x->z() * k);
+    s += fmt::format(",{},{},{},{}\n", r.rms_over_sigma.x(), r.rms_over_sigma.y(), r.rms_over_sigma.z(), r.nees_mean);
+  }
+  return s;
+}
+
+std::string as_json(const std::vector<study::EvalRow>& rows) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& r : rows) {
+    const auto [k, unit] = unit_of(r.quantity);
+    const auto v = [&](const core::Vec3& x, double f) { return std::vector<double>{x.x() * f, x.y() * f, x.z() * f}; };
+    j.push_back({{"quantity", study::name_of(r.quantity)},
+                 {"t_s", r.t_s},
+                 {"runs", r.runs},
+                 {"unit", unit},
+                 {"mean", v(r.mean, k)},
+                 {"rms", v(r.rms, k)},
+                 {"sigma_rms", v(r.sigma_rms, k)},
+                 {"rms_over_sigma", v(r.rms_over_sigma, 1.0)},
+                 {"nees_mean", r.nees_mean}});
+  }
+  return j.dump(2) + "\n";
+}
+
+int run_evaluate(const EvaluateOptions& o) {
+  if (o.truth.size() != 1 && o.truth.size() != o.states.size())
+    throw Error(
+        fmt::format("tadds evaluate: {} state files and {} truth files: give one truth for all, or one per "
+                    "state file (in the same order)",
+                    o.states.size(), o.truth.size()));
+  std::vector<study::EvalRun> runs;
+  for (std::size_t i = 0; i < o.states.size(); ++i) {
+    study::EvalRun r;
+    r.name = o.states[i];
+    r.states = io::read_state_csv(o.states[i], o.sensor_id);
+    r.truth = io::read_simu_truth_csv(o.truth.size() == 1 ? o.truth[0] : o.truth[i]);
+    runs.push_back(std::move(r));
+  }
+  const auto rows = study::evaluate(runs, o.at_s, o.max_gap_s);
+  const std::string text = o.format == "csv" ? as_csv(rows) : o.format == "json" ? as_json(rows) : as_text(rows);
+  if (o.out.empty())
+    std::cout << text;
+  else
+    core::write_file_atomic(o.out, text, "evaluation");
+  return 0;
+}
+
+}  // namespace
+
+void register_evaluate(CLI::App& app, Context& ctx) {
+  auto o = std::make_shared<EvaluateOptions>();
+  auto* sub = app.add_subcommand("evaluate", "Score alignment state files against the simulator's truth");
+  sub->add_option("--states", o->states, "state files (tadds align --out / --out-dir), one per run")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sub->add_option(
+         "--truth", o->truth,
+         "the runs' SIMU truth files (tadds simulate: simu_<id>_truth.csv): one for all, or one per state file")
+      ->required()
+      ->check(CLI::ExistingFile);
+  sub->add_option("--at", o->at_s, "times [s] to score at (comma-separated)")->required()->delimiter(',');
+  sub->add_option("--sensor-id", o->sensor_id, "the sensor the state files belong to")->capture_default_str();
+  sub->add_option("--max-gap", o->max_gap_s, "the state used is at most this far [s] from each time")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_option("--format", o->format, "text, csv or json")
+      ->check(CLI::IsMember({"text", "csv", "json"}))
+      ->capture_default_str();
+  sub->add_option("--out", o->out, "write to this file instead of stdout");
+  sub->callback([o, &ctx] { ctx.exit_code = run_evaluate(*o); });
+}
+
+}  // namespace tadds::cli
