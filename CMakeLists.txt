@@ -7,6 +7,7 @@ option(TADDS_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(TADDS_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/ (figures in docs/performance.md)" OFF)
 option(TADDS_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (CI turns this on)" OFF)
 set(TADDS_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. 'address,undefined' (empty: none)")
+option(TADDS_BUILD_FUZZERS "Build the libFuzzer targets in tests/fuzz (clang; instruments the whole build tree)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
@@ -38,6 +39,20 @@ if(TADDS_WITH_DDS)
   include(TaddsIdl)
 endif()
 
+# Fuzzing: every target gets libFuzzer's coverage instrumentation and, unless other sanitizers are
+# asked for, ASan+UBSan, so that a fault anywhere in the libraries stops the fuzzer at its cause.
+if(TADDS_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TADDS_BUILD_FUZZERS needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID} "
+                        "(${CMAKE_CXX_COMPILER}): configure a build tree of its own with -DCMAKE_CXX_COMPILER=clang++ "
+                        "(scripts/fuzz.sh does)")
+  endif()
+  if(NOT TADDS_SANITIZE)
+    set(TADDS_SANITIZE address,undefined)
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 if(TADDS_SANITIZE)
   add_compile_options(-fsanitize=${TADDS_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${TADDS_SANITIZE})
@@ -55,6 +70,11 @@ if(TADDS_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+# The fuzz targets (TADDS_BUILD_FUZZERS) and, with the tests, their corpus and regression inputs
+# replayed as ordinary tests (label fuzz).
+if(TADDS_BUILD_TESTS OR TADDS_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 if(TADDS_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

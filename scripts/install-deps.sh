@@ -23,6 +23,9 @@ PKGS=("${DEMO[@]}"
   clang-format
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  # fuzzing (scripts/fuzz.sh): clang, libFuzzer's runtime (only recommended by clang, so named),
+  # llvm-symbolizer for the reports' stacks
+  clang libclang-rt-14-dev llvm
   # reference tools used by tests
   python3-numpy python3-pywt
   # second DDS vendor for interop tests

@@ -1,0 +1,15 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <participant profile_name="tadds.participant.default">
+      <rtps>
+        <name>tadds</name>
+      </rtps>
+    </participant>
+    <participant profile_name="tadds.participant.default">
+      <rtps>
+        <name>tadds</name>
+      </rtps>
+    </participant>
+  </profiles>
+</dds>

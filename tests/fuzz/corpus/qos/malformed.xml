@@ -1,0 +1,7 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <participant profile_name="x">
+      <rtps><name>x</rtps>
+  </profiles>
+</dds>
