@@ -40,6 +40,9 @@ class YamlReader {
   void check_keys(const YAML::Node& map, const std::string& path, const std::vector<std::string>& allowed) const {
     expect_map(map, path);
     for (const auto& kv : map) {
+      // A list or mapping as a key (`[a]: 1`, `? {a: 1}`) has no name to check.
+      if (kv.first.IsSequence() || kv.first.IsMap())
+        fail(kv.first, path.empty() ? "(top level)" : path, "expected a key name, not a list or mapping");
       const std::string key = kv.first.as<std::string>();
       if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
         std::string list;

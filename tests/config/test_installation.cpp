@@ -102,6 +102,10 @@ TEST(Installation, BadInputNamesFileLineAndKey) {
             "test.yaml:5:5: stations[0].colour: unknown key 'colour' (allowed here: sensor_id, name, rate_hz, "
             "lever_arm_m, lever_arm_sigma_m, mounting_rpy_deg, mounting_sigma_deg, mounting_sigma_arcmin, grade, "
             "structure, filter)");
+  EXPECT_EQ(error_of(with("rate_hz: 100", "rate_hz: 100\n    [colour]: red")),
+            "test.yaml:5:5: stations[0]: expected a key name, not a list or mapping");
+  EXPECT_EQ(error_of("{[stations]: 1}"), "test.yaml:1:2: (top level): expected a key name, not a list or mapping");
+  EXPECT_EQ(error_of("? {a: 1}\n: 2\n"), "test.yaml:1:3: (top level): expected a key name, not a list or mapping");
   EXPECT_EQ(error_of(with("gyro_bias_dph: 2", "gyro_bias_dph: -2")),
             "test.yaml:9:73: stations[0].grade.gyro_bias_dph: -2 must be in [0, 100000]");
   EXPECT_EQ(error_of(with("gyro_bias_dph: 2, ", "")),

@@ -1,0 +1,3 @@
+stations:
+  - sensor_id: 1
+    [zeta_arcmin]: [0, 0, 0]

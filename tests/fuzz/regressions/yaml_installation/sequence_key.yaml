@@ -1,0 +1,2 @@
+stations:
+  - [sensor_id]: 1
