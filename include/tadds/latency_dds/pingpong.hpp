@@ -28,7 +28,7 @@ namespace tadds::dds {
 
 template <>
 struct TypeSupportOf<tadds::LatencyPing> {
-  using type = tadds::LatencyPingPubSubType;
+  using type = CheckedTypeSupport<tadds::LatencyPingPubSubType>;
 };
 
 namespace latency {
