@@ -211,6 +211,13 @@ struct Aligner::Impl {
       den.emplace(sc);
     }
   }
+  /// Stamps within ±2^62 ns (146 years about the time base's zero, e.g. the Unix epoch) keep every
+  /// difference of two stamps and every stamp plus a period within TimeNs; beyond is bad input.
+  static constexpr TimeNs kMaxStampNs = TimeNs{1} << 62;
+  static bool stamp_in_range(TimeNs t) { return t >= -kMaxStampNs && t <= kMaxStampNs; }
+  /// More than 1.5 sample intervals between two samples (2 * step would overflow for long steps).
+  bool is_gap(TimeNs step) const { return step > nominal_dt_ns + nominal_dt_ns / 2; }
+
   double delay_s() const { return den ? den->delay_s() : 0.0; }
   TimeNs nav_history_ns() const { return s_to_ns(delay_s() + cfg.mins_wait_s + 10.0); }
 
@@ -226,6 +233,10 @@ struct Aligner::Impl {
   }
 
   bool push_nav(const core::NavSample& s) {
+    if (!stamp_in_range(s.stamp_ns)) {
+      bad(describe(s) + ": time stamp beyond +-2^62 ns");
+      return false;
+    }
     const NavBuffer::PushResult r = nav.push(s);
     if (r != NavBuffer::PushResult::kAccepted) {
       bad(describe(s) + ": " + NavBuffer::describe(r));
@@ -242,6 +253,10 @@ struct Aligner::Impl {
     s.status &= ~(kImuBridged | kImuBridgeGapMask);  // only the pipeline sets them
     if (!s.dtheta_b_rad.allFinite() || !s.dv_b_mps.allFinite() || !std::isfinite(s.dt_s)) {
       bad(describe(s) + ": non-finite value");
+      return false;
+    }
+    if (!stamp_in_range(s.stamp_ns)) {
+      bad(describe(s) + ": time stamp beyond +-2^62 ns");
       return false;
     }
     if (!(s.dt_s > 0.0) || s.dt_s > 1.0) {
@@ -279,7 +294,7 @@ struct Aligner::Impl {
     }
     if (have_last) {
       const TimeNs step = s.stamp_ns - last.stamp_ns;
-      if (2 * step > 3 * nominal_dt_ns) {
+      if (is_gap(step)) {
         ++imu_gaps;
         mark(kHealthImuGap);
         if (core::ns_to_s(step) <= cfg.imu_max_fill_s) {
@@ -310,8 +325,7 @@ struct Aligner::Impl {
   /// squared and averaged over ~2 s, per axis. It holds the SIMU's vibration and noise that
   /// interpolation cannot know; the engine adds it to P for each bridged gap.
   void track_interpolation_error(const core::ImuIncrement& s) {
-    const bool consecutive =
-        have_last && s.seq == last.seq + 1 && 2 * (s.stamp_ns - last.stamp_ns) <= 3 * nominal_dt_ns;
+    const bool consecutive = have_last && s.seq == last.seq + 1 && !is_gap(s.stamp_ns - last.stamp_ns);
     if (!consecutive) recent_n = 0;
     recent_w[recent_n % recent_w.size()] = s.dtheta_b_rad / s.dt_s;
     recent_a[recent_n % recent_a.size()] = s.dv_b_mps / s.dt_s;

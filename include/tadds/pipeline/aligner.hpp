@@ -160,11 +160,12 @@ class Aligner {
   /// Called for every measurement update attempted (off by default: costs one 3×3 product).
   void set_innovation_callback(InnovationFn fn);
 
-  /// One MINS solution. False if rejected (non-finite, bad quaternion, duplicate, time backwards):
-  /// counted in bad_samples, logged, nothing else changes.
+  /// One MINS solution. False if rejected (non-finite, bad quaternion, duplicate, time backwards,
+  /// time stamp beyond ±2^62 ns): counted in bad_samples, logged, nothing else changes.
   bool push_nav(const core::NavSample& s);
   /// One SIMU sample (raw). False if rejected (non-finite, dt_s <= 0, IMU error status bits,
-  /// duplicate, time backwards): counted in bad_samples, logged, nothing else changes.
+  /// duplicate, time backwards, time stamp beyond ±2^62 ns): counted in bad_samples, logged,
+  /// nothing else changes.
   bool push_imu(const core::ImuIncrement& s);
   /// End of input: flushes the denoiser, processes every pending sample (coasting where no MINS
   /// data covers it) and delivers a final estimate.
