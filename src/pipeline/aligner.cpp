@@ -215,6 +215,10 @@ struct Aligner::Impl {
   /// difference of two stamps and every stamp plus a period within TimeNs; beyond is bad input.
   static constexpr TimeNs kMaxStampNs = TimeNs{1} << 62;
   static bool stamp_in_range(TimeNs t) { return t >= -kMaxStampNs && t <= kMaxStampNs; }
+  /// Beyond what any IMU measures (573 000 °/s, 100 000 g): a corrupt sample. The bounds keep the
+  /// rates that bridge a gap, and the mechanization's products of them, finite.
+  static constexpr double kMaxRateRadps = 1e4;
+  static constexpr double kMaxForceMps2 = 1e6;
   /// More than 1.5 sample intervals between two samples (2 * step would overflow for long steps).
   bool is_gap(TimeNs step) const { return step > nominal_dt_ns + nominal_dt_ns / 2; }
 
@@ -261,6 +265,11 @@ struct Aligner::Impl {
     }
     if (!(s.dt_s > 0.0) || s.dt_s > 1.0) {
       bad(describe(s) + ": interval dt_s = " + std::to_string(s.dt_s) + " s out of (0, 1]");
+      return false;
+    }
+    if (!((s.dtheta_b_rad / s.dt_s).cwiseAbs().maxCoeff() <= kMaxRateRadps) ||
+        !((s.dv_b_mps / s.dt_s).cwiseAbs().maxCoeff() <= kMaxForceMps2)) {
+      bad(describe(s) + ": increments beyond 1e4 rad/s or 1e6 m/s^2 over the interval");
       return false;
     }
     if (s.status & kImuErrorBits) {

@@ -163,9 +163,9 @@ class Aligner {
   /// One MINS solution. False if rejected (non-finite, bad quaternion, duplicate, time backwards,
   /// time stamp beyond ±2^62 ns): counted in bad_samples, logged, nothing else changes.
   bool push_nav(const core::NavSample& s);
-  /// One SIMU sample (raw). False if rejected (non-finite, dt_s <= 0, IMU error status bits,
-  /// duplicate, time backwards, time stamp beyond ±2^62 ns): counted in bad_samples, logged,
-  /// nothing else changes.
+  /// One SIMU sample (raw). False if rejected (non-finite, dt_s <= 0, increments beyond 1e4 rad/s
+  /// or 1e6 m/s² over dt_s, IMU error status bits, duplicate, time backwards, time stamp beyond
+  /// ±2^62 ns): counted in bad_samples, logged, nothing else changes.
   bool push_imu(const core::ImuIncrement& s);
   /// End of input: flushes the denoiser, processes every pending sample (coasting where no MINS
   /// data covers it) and delivers a final estimate.
