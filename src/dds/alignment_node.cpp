@@ -445,8 +445,13 @@ void AlignmentNode::Impl::new_aligner(std::uint32_t id, Sensor& s, core::TimeNs 
 
 void AlignmentNode::Impl::handle(const StateItem& st) {
   if (st.publication == own_writer_) return;  // our own states
-  auto& slot = network_states_[st.e.sensor_id];
-  if (slot.stamp_ns <= st.e.stamp_ns) slot = st.e;
+  // find, not operator[]: a default state (t = 0, every sigma 0) kept for a sensor whose only
+  // state is stamped before 0 would be resumed from and refused, and the sensor never aligned.
+  const auto it = network_states_.find(st.e.sensor_id);
+  if (it == network_states_.end())
+    network_states_.emplace(st.e.sensor_id, st.e);
+  else if (it->second.stamp_ns <= st.e.stamp_ns)
+    it->second = st.e;
 }
 
 void AlignmentNode::Impl::handle(const NavItem& n) {

@@ -19,6 +19,7 @@
 #include "tadds/core/rotations.hpp"
 #include "tadds/core/units.hpp"
 #include "tadds/dds/alignment_node.hpp"
+#include "tadds/dds/convert.hpp"
 #include "tadds/dds/publishers.hpp"
 #include "tadds/sim/simulate.hpp"
 
@@ -737,6 +738,40 @@ TEST(AlignmentNode, ResumesFromAnEarlierStateOfTheSameFlightOnly) {
       EXPECT_GT(all.front().zeta_stat_sigma_rad.x(), units::arcmin(30.0));  // the installation's 1°
     }
   }
+}
+
+TEST(AlignmentNode, AStateStampedBeforeZeroIsTooOldToResumeFrom) {
+  // Sensor 1's only state on the network is stamped 100 s before the data, which starts at 0: the
+  // sensor starts from the installation's prior (no default state at t = 0 may stand in for it).
+  const SimRun& run = default_run();
+  const auto t = topics();
+  Node node(t, rd(kImuRel), rd(kNavLossless), inst_of(run.sc, 1e6));
+  dds::Participant other(dds::QosProfiles::load(test::source_qos_file()), "tadds.participant.loopback",
+                         test::test_domain_id());
+  dds::Writer<tadds::AlignmentState> states(other, t.alignment, "tadds.alignment.writer");
+  ASSERT_TRUE(states.wait_for_readers(1, 10s));
+  pipeline::AlignmentEstimate old;
+  old.sensor_id = 1;
+  old.stamp_ns = -s_to_ns(100.0);
+  old.zeta_stat_sigma_rad = old.lever_arm_err_sigma_a_m = core::Vec3::Constant(0.01);
+  ASSERT_TRUE(states.write(dds::to_msg(old)));
+  ASSERT_TRUE(states.wait_for_acknowledgments(10s));
+  std::this_thread::sleep_for(200ms);  // the node's listener queues the state before the data
+  ASSERT_TRUE(node.node->wait_idle(10s));
+  Publishers pub(t, w(kNavLossless), w(kImuRel), {1});
+  ASSERT_TRUE(pub.mins.writer().wait_for_readers(1, 10s));
+  ASSERT_TRUE(pub.simu[1]->writer().wait_for_readers(1, 10s));
+  PublishPlan p;
+  p.to_s = 3.0;
+  publish(pub, run.r, p);
+  ASSERT_TRUE(pub.simu[1]->writer().wait_for_acknowledgments(10s));
+  ASSERT_TRUE(node.node->wait_idle(10s));
+  node.node->finish();
+  const auto all = node.of(1);
+  ASSERT_FALSE(all.empty()) << node.log_text();
+  EXPECT_EQ(node.node->counters().resumed, 0u);
+  EXPECT_FALSE(all.front().health & pipeline::kHealthWarmStart);
+  EXPECT_EQ(node.log_text().find("bad configuration"), std::string::npos) << node.log_text();
 }
 
 TEST(AlignmentNode, WarmStartPriorAndInstallationErrorsAreNamed) {

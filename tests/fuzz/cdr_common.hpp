@@ -151,8 +151,11 @@ class Node {
 
   void state(const tadds::AlignmentState& m) {
     const pipeline::AlignmentEstimate e = dds::from_msg(m);
-    auto& slot = states_[e.sensor_id];
-    if (slot.stamp_ns <= e.stamp_ns) slot = e;
+    const auto it = states_.find(e.sensor_id);
+    if (it == states_.end())
+      states_.emplace(e.sensor_id, e);
+    else if (it->second.stamp_ns <= e.stamp_ns)
+      it->second = e;
   }
 
   void finish() {
@@ -160,6 +163,7 @@ class Node {
   }
 
   std::size_t estimates() const { return estimates_; }
+  bool aligned(std::uint32_t id) const { return aligners_.count(id) > 0; }
 
  private:
   static constexpr double kHistoryS = 30.0;       // AlignmentNodeConfig::nav_history_s

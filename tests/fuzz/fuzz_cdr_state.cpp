@@ -1,6 +1,9 @@
 // An AlignmentState payload (idl/AlignmentState.idl; the whole input) as the alignment node takes
 // it from the network: kept as the newest state of its sensor, then the flight's valid MINS and
-// SIMU streams, so that sensor_id 1 resumes from it (config::resume_prior) if it is recent enough.
+// SIMU streams, so that sensor_id 1 resumes from it (config::resume_prior) if it is recent enough;
+// any other state leaves sensor 1 to start from the installation.
+#include <cmath>
+
 #include "cdr_common.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -20,5 +23,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       node.imu(f.imu_msgs[j++]);
   }
   node.finish();
+  // Sensor 1 runs unless this state was its to resume from and its prior was refused.
+  const double age_s =
+      std::fabs(tadds::core::ns_to_s(f.imu_msgs.front().stamp_ns()) - tadds::core::ns_to_s(m.stamp_ns()));
+  check(node.aligned(1) || (m.sensor_id() == 1 && age_s <= 60.0),
+        "sensor 1 not aligned, though the state was not one to resume it from");
   return 0;
 }
