@@ -399,7 +399,8 @@ void AlignmentNode::Impl::new_aligner(std::uint32_t id, Sensor& s, core::TimeNs 
       if (it != states->end() && (!best || it->second.stamp_ns > best->stamp_ns)) best = &it->second;
     }
     if (best) {
-      const double age_s = std::fabs(core::ns_to_s(first_ns - best->stamp_ns));
+      // In seconds: a state from the network may carry any stamp, and so may the first sample.
+      const double age_s = std::fabs(core::ns_to_s(first_ns) - core::ns_to_s(best->stamp_ns));
       if (age_s <= cfg_.resume_max_age_s) {
         prior = config::resume_prior(*best, station);
         resumed_seq = best->seq;
@@ -480,8 +481,10 @@ void AlignmentNode::Impl::handle(const NavItem& n) {
                       n.s.f_a_mps2.allFinite();
   if (in_order && finite) {
     nav_history_.push_back(n.s);
-    const auto keep_ns = static_cast<core::TimeNs>(cfg_.nav_history_s * 1e9);
-    while (!nav_history_.empty() && nav_history_.back().stamp_ns - nav_history_.front().stamp_ns > keep_ns)
+    // In seconds: the stamps of two solutions may be further apart than a TimeNs holds.
+    while (!nav_history_.empty() &&
+           core::ns_to_s(nav_history_.back().stamp_ns) - core::ns_to_s(nav_history_.front().stamp_ns) >
+               cfg_.nav_history_s)
       nav_history_.pop_front();
   }
   for (auto& [id, s] : sensors_) s.aligner->push_nav(n.s);

@@ -138,7 +138,8 @@ class Node {
                         s.f_a_mps2.allFinite();
     if (in_order && finite) {
       history_.push_back(s);
-      while (history_.back().stamp_ns - history_.front().stamp_ns > kHistoryNs) history_.pop_front();
+      while (core::ns_to_s(history_.back().stamp_ns) - core::ns_to_s(history_.front().stamp_ns) > kHistoryS)
+        history_.pop_front();
     }
     for (auto& [id, a] : aligners_) a->push_nav(s);
   }
@@ -179,7 +180,7 @@ class Node {
     std::optional<config::StationPrior> prior;
     const auto st = states_.find(id);
     if (st != states_.end()) {
-      const double age_s = std::fabs(core::ns_to_s(first_ns - st->second.stamp_ns));
+      const double age_s = std::fabs(core::ns_to_s(first_ns) - core::ns_to_s(st->second.stamp_ns));
       if (age_s <= kResumeMaxAgeS) prior = config::resume_prior(st->second, inst_.station(id));
     }
     std::unique_ptr<pipeline::Aligner> a;
