@@ -422,7 +422,8 @@ void AlignmentNode::Impl::new_aligner(std::uint32_t id, Sensor& s, core::TimeNs 
       if (it != states->end() && (!best || it->second.stamp_ns > best->stamp_ns)) best = &it->second;
     }
     if (best) {
-      const double age_s = std::fabs(core::ns_to_s(first_ns - best->stamp_ns));
+      // In seconds: a state from the network may carry any stamp, and so may the first sample.
+      const double age_s = std::fabs(core::ns_to_s(first_ns) - core::ns_to_s(best->stamp_ns));
       if (age_s <= cfg_.resume_max_age_s) {
         prior = config::resume_prior(*best, station);
         resumed_seq = best->seq;
@@ -478,8 +479,13 @@ void AlignmentNode::Impl::handle(const StateItem& st) {
     std::lock_guard<std::mutex> lk(mutex_);
     ++counters_.other_aligners;
   }
-  auto& slot = network_states_[st.e.sensor_id];
-  if (slot.stamp_ns <= st.e.stamp_ns) slot = st.e;
+  // find, not operator[]: a default state (t = 0, every sigma 0) kept for a sensor whose only
+  // state is stamped before 0 would be resumed from and refused, and the sensor never aligned.
+  const auto it = network_states_.find(st.e.sensor_id);
+  if (it == network_states_.end())
+    network_states_.emplace(st.e.sensor_id, st.e);
+  else if (it->second.stamp_ns <= st.e.stamp_ns)
+    it->second = st.e;
 }
 
 void AlignmentNode::Impl::handle(const NavItem& n) {
@@ -528,8 +534,10 @@ void AlignmentNode::Impl::handle(const NavItem& n) {
                       n.s.f_a_mps2.allFinite();
   if (in_order && finite) {
     nav_history_.push_back(n.s);
-    const auto keep_ns = static_cast<core::TimeNs>(cfg_.nav_history_s * 1e9);
-    while (!nav_history_.empty() && nav_history_.back().stamp_ns - nav_history_.front().stamp_ns > keep_ns)
+    // In seconds: the stamps of two solutions may be further apart than a TimeNs holds.
+    while (!nav_history_.empty() &&
+           core::ns_to_s(nav_history_.back().stamp_ns) - core::ns_to_s(nav_history_.front().stamp_ns) >
+               cfg_.nav_history_s)
       nav_history_.pop_front();
   }
   for (auto& [id, s] : sensors_) s.aligner->push_nav(n.s);
