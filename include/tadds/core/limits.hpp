@@ -35,8 +35,9 @@ inline constexpr double kMaxSpecificForce_mps2 = 2000.0;
 inline constexpr double kMaxSpeed_mps = 3000.0;
 /// One IMU integration interval [s]: (0, 1]; 1 Hz is below any strapdown output rate.
 inline constexpr Range kImuInterval_s{1e-6, 1.0, "s"};
-/// Time stamps [s]: what int64 nanoseconds can hold, with margin (±9.2e9 s).
-inline constexpr Range kTime_s{-9.0e9, 9.0e9, "s"};
+/// Time stamps [s]: within ±2^62 ns (146 years about the time base's zero, e.g. the Unix epoch),
+/// so that every difference of two stamps and every stamp plus a period stays within int64 ns.
+inline constexpr Range kTime_s{-4.6e9, 4.6e9, "s"};
 inline constexpr Range kLatitude_rad{-1.5707963267948966 - 1e-12, 1.5707963267948966 + 1e-12, "rad"};
 inline constexpr Range kLongitude_rad{-6.283185307179586, 6.283185307179586, "rad"};
 /// Height above the ellipsoid [m]: from below the Dead Sea shore to the edge of space.
