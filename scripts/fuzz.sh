@@ -57,6 +57,8 @@ fi
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1${UBSAN_OPTIONS:+:$UBSAN_OPTIONS}
 
 scratch=$(mktemp -d "${TMPDIR:-/tmp}/tadds-fuzz.XXXXXX")
+# Interrupted: the running target goes with the process group's signal; the scratch copy goes too.
+trap 'echo "fuzz.sh: interrupted; scratch directory $scratch removed" >&2; rm -rf "$scratch"; exit 130' INT TERM
 failed=()
 passed=0
 printf '%-18s %6s %10s %8s %7s %7s %10s  %s\n' target s execs exec/s cov ft rss_mb result >"$scratch/summary"

@@ -7,7 +7,10 @@
 
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <regex>
+#include <set>
+#include <vector>
 
 namespace tadds::dds {
 namespace {
@@ -24,9 +27,43 @@ bool stale(const std::string& path, std::chrono::seconds min_age) {
   return free;
 }
 
+/// True if `path` exists and is older than `min_age`.
+bool old_enough(const std::string& path, std::chrono::seconds min_age) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0 && std::time(nullptr) - st.st_mtime >= min_age.count();
+}
+
+/// The files under `dir` that some process has mapped, from /proc/PID/maps. Returns false if the
+/// maps of a process could not be read (another user's, without the right to look): then nothing
+/// can be called unused.
+bool mapped_files(const std::string& dir, bool ignore_unreadable, std::set<std::string>& out) {
+  namespace fs = std::filesystem;
+  const std::string prefix = fs::weakly_canonical(dir).string() + "/";
+  std::error_code ec;
+  bool complete = true;
+  for (fs::directory_iterator it("/proc", ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string pid = it->path().filename().string();
+    if (pid.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream maps(it->path() / "maps");
+    if (!maps) {
+      if (!ignore_unreadable && fs::exists(it->path())) complete = false;  // one gone meanwhile maps nothing
+      continue;
+    }
+    for (std::string line; std::getline(maps, line);) {
+      const auto at = line.find(prefix);
+      if (at == std::string::npos) continue;
+      std::string file = line.substr(at);
+      if (const auto del = file.find(" (deleted)"); del != std::string::npos) file.resize(del);
+      out.insert(file);
+    }
+  }
+  return complete && !ec;
+}
+
 }  // namespace
 
-ShmCleanup clean_stale_shared_memory(std::chrono::seconds min_age, const std::string& dir) {
+ShmCleanup clean_stale_shared_memory(std::chrono::seconds min_age, const std::string& dir,
+                                     bool ignore_unreadable_processes) {
   namespace fs = std::filesystem;
   // The names Fast DDS 2.9 uses (as fastdds shm clean matches them).
   static const std::regex segment_lock("^fastrtps_[0-9a-z]{16}_el$");
@@ -45,6 +82,39 @@ ShmCleanup clean_stale_shared_memory(std::chrono::seconds min_age, const std::st
     if (is_port) fs::remove(fs::path(dir) / ("sem." + base + "_mutex"), rm);
     fs::remove(lock, rm);
     ++(is_port ? done.ports : done.segments);
+  }
+
+  // A port whose lock file is gone (its listener closed it, or was killed between removing the
+  // lock and the port) is removed once no process has it mapped: Fast DDS 2.9 leaves these behind.
+  static const std::regex port_file("^fastrtps_port[0-9]{1,5}$");
+  static const std::regex port_mutex("^sem\\.fastrtps_port[0-9]{1,5}_mutex$");
+  std::vector<fs::path> orphans;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    std::string base;
+    if (std::regex_match(name, port_file))
+      base = name;
+    else if (std::regex_match(name, port_mutex))
+      base = name.substr(4, name.size() - 4 - 6);  // "sem." ... "_mutex"
+    else
+      continue;
+    if (fs::exists(fs::path(dir) / (base + "_el"))) continue;        // the lock decides (above)
+    if (base != name && fs::exists(fs::path(dir) / base)) continue;  // the port's own pass takes it
+    if (old_enough(it->path().string(), min_age)) orphans.push_back(it->path());
+  }
+  std::set<std::string> mapped;
+  if (orphans.empty() || !mapped_files(dir, ignore_unreadable_processes, mapped)) return done;
+  for (const fs::path& p : orphans) {
+    const std::string full = fs::weakly_canonical(p).string();
+    if (mapped.count(full) != 0) continue;
+    std::error_code rm;
+    const std::string name = p.filename().string();
+    if (name.rfind("sem.", 0) != 0) {
+      const fs::path mutex = p.parent_path() / ("sem." + name + "_mutex");
+      if (mapped.count(fs::weakly_canonical(mutex).string()) != 0) continue;
+      fs::remove(mutex, rm);
+    }
+    if (fs::remove(p, rm)) ++done.orphan_ports;
   }
   return done;
 }

@@ -2,6 +2,7 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/file.h>
+#include <sys/mman.h>
 #include <unistd.h>
 #include <utime.h>
 
@@ -58,5 +59,36 @@ TEST(ShmHygiene, RemovesOnlyTheFilesNoLiveProcessHolds) {
                            "fastrtps_port7413", "fastrtps_port7413_el", "someone_else_el"})
     EXPECT_TRUE(fs::exists(dir / kept)) << kept;
   ::close(held);
+  fs::remove_all(dir);
+}
+
+TEST(ShmHygiene, RemovesPortsLeftWithoutLockOnlyWhenNoProcessMapsThem) {
+  const fs::path dir = fs::temp_directory_path() / ("tadds_shm_orphan_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  for (int port : {7421, 7422, 7423}) {
+    const std::string base = "fastrtps_port" + std::to_string(port);
+    touch(dir / base, port != 7423);  // 7423: just made by a starting process
+    touch(dir / ("sem." + base + "_mutex"), port != 7423);
+  }
+  touch(dir / "sem.fastrtps_port7424_mutex", true);  // a mutex whose port is gone
+  // 7422 is mapped by this (live) process, as a sender maps a port it writes to.
+  const int fd = ::open((dir / "fastrtps_port7422").c_str(), O_RDWR);
+  ASSERT_GE(fd, 0);
+  void* map = ::mmap(nullptr, 1, PROT_READ, MAP_SHARED, fd, 0);
+  ASSERT_NE(map, MAP_FAILED);
+
+  // This process can read its own maps; PID 1 of a container may not be readable, hence the flag.
+  const tadds::dds::ShmCleanup c = tadds::dds::clean_stale_shared_memory(std::chrono::seconds(10), dir.string(), true);
+  EXPECT_EQ(c.ports, 0);
+  EXPECT_EQ(c.orphan_ports, 2);  // 7421 and the lone mutex of 7424
+  EXPECT_FALSE(fs::exists(dir / "fastrtps_port7421"));
+  EXPECT_FALSE(fs::exists(dir / "sem.fastrtps_port7421_mutex"));
+  EXPECT_FALSE(fs::exists(dir / "sem.fastrtps_port7424_mutex"));
+  for (const char* kept :
+       {"fastrtps_port7422", "sem.fastrtps_port7422_mutex", "fastrtps_port7423", "sem.fastrtps_port7423_mutex"})
+    EXPECT_TRUE(fs::exists(dir / kept)) << kept;
+  ::munmap(map, 1);
+  ::close(fd);
   fs::remove_all(dir);
 }
