@@ -54,7 +54,8 @@ def score(est_path, truth_path, t_from):
         beyond += max(q) > 3.0
         worst = max(worst, max(q))
     last = est[-1]
-    err = max(abs(float(last[f"zeta_{a}_rad"]) - zeta_true(tru[-1], a)) for a in "xyz") * ARCMIN
+    j = min(bisect.bisect_left(tt, float(last["t_s"]) - 1e-6), len(tt) - 1)  # the truth at its stamp
+    err = max(abs(float(last[f"zeta_{a}_rad"]) - zeta_true(tru[j], a)) for a in "xyz") * ARCMIN
     sig = max(float(last[f"zeta_sigma_{a}_rad"]) for a in "xyz") * ARCMIN
     conv = int(float(last["health"])) & 1
     return n, beyond, worst, err, sig, conv

@@ -181,6 +181,13 @@ struct Aligner::Impl {
   std::array<std::optional<TimeNs>, 8> last_event;  // per health bit (bit index)
   std::uint32_t last_health = 0;
   std::optional<TimeNs> last_emitted_ns;  // stamp of the last estimate delivered
+  // A gap bridged beyond the spans whose interpolation error is measured (its noise extrapolated):
+  // the filter coasts from its start to its end, and CONVERGED is withheld until health_hold_s after.
+  std::optional<std::pair<TimeNs, TimeNs>> long_bridge;
+  // The estimate right after the last measurement update: the final one when the stream ends
+  // between updates (its σ has not grown with the propagation since).
+  std::uint64_t updates_seen = 0;
+  std::optional<AlignmentEstimate> at_last_update;
   bool emitted_any = false;
   TimeNs next_out = kNever;
   std::uint64_t seq = 0;
@@ -348,6 +355,7 @@ struct Aligner::Impl {
   void fill_gap(const core::ImuIncrement& s, TimeNs step) {
     engine->set_bridge_noise(bridge_var_w, bridge_var_a);
     const long k = std::lround(static_cast<double>(step) / static_cast<double>(nominal_dt_ns)) - 1;
+    if (k > static_cast<long>(kBridgeSpans)) long_bridge = std::make_pair(last.stamp_ns, s.stamp_ns);
     const double dt = core::ns_to_s(step) / static_cast<double>(k + 1);
     const Vec3 w0 = last.dtheta_b_rad / last.dt_s, w1 = s.dtheta_b_rad / s.dt_s;
     const Vec3 a0 = last.dv_b_mps / last.dt_s, a1 = s.dv_b_mps / s.dt_s;
@@ -399,6 +407,7 @@ struct Aligner::Impl {
     flush_denoiser();
     process_pending(true);
     engine->initialized = false;
+    at_last_update.reset();
     ++counters.restarts;
   }
 
@@ -464,7 +473,20 @@ struct Aligner::Impl {
     // ζ_stat + ζ_flex grows with the flexure's process noise (a 20 Hz sawtooth)
     if (due || !engine->initialized || period_ns(cfg.output_rate_hz) == 0) update_converged();
     const std::uint32_t h = health();
+    if (engine->initialized) {
+      const std::uint64_t updates = engine->vel_c.applied + engine->att_c.applied;
+      if (updates != updates_seen) {
+        updates_seen = updates;
+        at_last_update = build(h);
+      }
+    }
     if (due || h != last_health || !emitted_any) emit(h);
+  }
+
+  /// The filter coasts: no MINS to match, or inside (or health_hold_s after) a long bridged gap.
+  bool coasting() const {
+    if (stale) return true;
+    return long_bridge && now_ns > long_bridge->first && now_ns <= long_bridge->second + s_to_ns(cfg.health_hold_s);
   }
 
   /// CONVERGED with hysteresis: set when the mounting σ drops below the threshold, cleared only
@@ -481,7 +503,7 @@ struct Aligner::Impl {
 
   std::uint32_t health() const {
     std::uint32_t h = 0;
-    if (converged) h |= kHealthConverged;
+    if (converged && !coasting()) h |= kHealthConverged;
     if (stale) h |= kHealthMinsStale;
     const TimeNs hold = s_to_ns(cfg.health_hold_s);
     for (int i = 0; i < 8; ++i) {
@@ -521,6 +543,10 @@ struct Aligner::Impl {
     emitted_any = true;
     if (!engine->initialized) return;
     const AlignmentEstimate e = build(h);
+    deliver(e);
+  }
+
+  void deliver(const AlignmentEstimate& e) {
     last_emitted_ns = e.stamp_ns;
     ++seq;
     ++counters.estimates;
@@ -530,9 +556,17 @@ struct Aligner::Impl {
   void finish() {
     flush_denoiser();
     process_pending(true);
-    // The final estimate, unless the last one delivered is it already (same sample, same health).
-    const std::uint32_t h = health();
-    if (engine->initialized && (!last_emitted_ns || *last_emitted_ns != now_ns || h != last_health)) emit(h);
+    // The final estimate is the one right after the last measurement update, unless one delivered
+    // is as late already: a stream ending between updates (its last samples lost, or just the
+    // phase of the end) must not leave a last state whose σ grew with the propagation since.
+    if (!engine->initialized) return;
+    if (!last_emitted_ns) {
+      emit(health());
+    } else if (at_last_update && at_last_update->stamp_ns > *last_emitted_ns) {
+      AlignmentEstimate e = *at_last_update;
+      e.seq = seq;
+      deliver(e);
+    }
   }
 };
 

@@ -726,7 +726,11 @@ TEST(AlignmentNode, ASecondWriterOfOneSensorIdIsReportedOnceAndDoesNotResetTheFi
   EXPECT_NE(log.find("a Fast DDS writer ("), std::string::npos);  // named by GUID
   const auto e = node.node->latest(1);
   ASSERT_TRUE(e.has_value());
-  EXPECT_GT(e->imu_samples, static_cast<std::uint64_t>(imu.size()) - 10);  // one alignment, all of the first's
+  // one alignment, all of the first's samples up to the final state (the one at the last update)
+  const auto upto = static_cast<std::uint64_t>(
+      std::count_if(imu.begin(), imu.end(), [&](const core::ImuIncrement& s) { return s.stamp_ns <= e->stamp_ns; }));
+  EXPECT_GT(e->imu_samples, upto - 10);
+  EXPECT_GT(upto, static_cast<std::uint64_t>(imu.size()) - 20);
   EXPECT_TRUE(e->health & pipeline::kHealthConverged);
   EXPECT_LT(zeta_err_arcmin(run.r, 0, *e).cwiseAbs().maxCoeff(), 3.0);
 }

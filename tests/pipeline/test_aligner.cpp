@@ -477,3 +477,100 @@ TEST(Aligner, MinsWithoutBodyRateCannotInitialiseOrVelocityMatchAndSaysSo) {
   EXPECT_EQ(r.est.back().vel_updates + r.est.back().vel_rejected, 10u);
   EXPECT_EQ(r.est.back().att_updates + r.est.back().att_rejected, 600u);
 }
+
+namespace {
+
+RunResult run_without_imu(const test::RigidScene& s, const AlignerConfig& c, std::size_t from, std::size_t n) {
+  test::RigidScene g = s;
+  g.imu.erase(g.imu.begin() + static_cast<std::ptrdiff_t>(from), g.imu.begin() + static_cast<std::ptrdiff_t>(from + n));
+  return run(g, c);
+}
+
+}  // namespace
+
+// CONVERGED means the σ can be trusted now: it is withheld while the filter coasts, i.e. with no
+// MINS to match or over a gap bridged beyond the spans whose interpolation error is measured
+// (and health_hold_s after), and comes back by itself; short bridged gaps keep it.
+TEST(Aligner, ConvergedIsWithheldWhileTheFilterCoasts) {
+  const test::RigidScene& s = scene30();
+  const AlignerConfig c = rigid_config(s, filter::Variant::kVAtt);
+  const RunResult ref = run(s, c);
+  const AlignmentEstimate& before = estimate_at(ref, 24.0);
+  ASSERT_TRUE(before.health & kHealthConverged) << "the reference must have converged by 24 s";
+  const double dt_s = core::ns_to_s(s.imu[1].stamp_ns - s.imu[0].stamp_ns);
+  const std::size_t at = static_cast<std::size_t>(std::lround((25.0 - core::ns_to_s(s.imu[0].stamp_ns)) / dt_s));
+
+  const RunResult long_gap = run_without_imu(s, c, at, 20);  // 100 ms: bridged, beyond kBridgeSpans
+  int withheld = 0;
+  for (const AlignmentEstimate& e : long_gap.est) {
+    const double t = core::ns_to_s(e.stamp_ns);
+    if (t > 24.0 && t < 24.99) {
+      EXPECT_TRUE(e.health & kHealthConverged) << t;
+    }
+    if (t > 25.0 && t < 25.1 + c.health_hold_s - 0.01) {
+      EXPECT_FALSE(e.health & kHealthConverged) << t;
+      ++withheld;
+    }
+    if (t > 25.1 + c.health_hold_s + 0.01) {
+      EXPECT_TRUE(e.health & kHealthConverged) << t;
+    }
+  }
+  EXPECT_GT(withheld, 15);  // the bridged interval's states and the hold after it
+  EXPECT_TRUE(long_gap.est.back().health & kHealthConverged);
+
+  const RunResult short_gap = run_without_imu(s, c, at, 3);  // 15 ms: its bridging error is measured
+  for (const AlignmentEstimate& e : short_gap.est) {
+    if (core::ns_to_s(e.stamp_ns) > 24.0) {
+      EXPECT_TRUE(e.health & kHealthConverged) << core::ns_to_s(e.stamp_ns);
+    }
+  }
+
+  test::RigidScene g = s;  // no MINS data in (25 s, 26 s)
+  g.nav.erase(std::remove_if(g.nav.begin(), g.nav.end(),
+                             [](const core::NavSample& n) {
+                               const double t = core::ns_to_s(n.stamp_ns);
+                               return t > 25.0 && t < 26.0;
+                             }),
+              g.nav.end());
+  const RunResult stale = run(g, c);
+  for (const AlignmentEstimate& e : stale.est) {
+    const double t = core::ns_to_s(e.stamp_ns);
+    if (e.health & kHealthMinsStale) {
+      EXPECT_FALSE(e.health & kHealthConverged) << t;
+    }
+    if (t > 26.1) {
+      EXPECT_TRUE(e.health & kHealthConverged) << t;
+    }
+  }
+  EXPECT_TRUE(std::any_of(stale.est.begin(), stale.est.end(),
+                          [](const AlignmentEstimate& e) { return (e.health & kHealthMinsStale) != 0; }));
+}
+
+// Between attitude updates the mounting σ grows with the flexure's process noise (a sawtooth).
+// A stream that ends between updates (here its last samples lost) ends with the estimate of the
+// last update, not with one whose σ grew since.
+TEST(Aligner, TheFinalStateIsTheOneAtTheLastUpdate) {
+  const test::RigidScene& s = scene30();
+  AlignerConfig c = rigid_config(s, filter::Variant::kVAtt);
+  c.filter.process.flex_rw_rad_rts = Vec3::Constant(arcmin(1.0));  // a visible sawtooth
+  test::RigidScene g = s;
+  g.imu.resize(g.imu.size() - 5);  // the last 25 ms lost: the stream ends between two updates
+  Aligner a(c);
+  std::vector<AlignmentEstimate> est;
+  a.set_estimate_callback([&](const AlignmentEstimate& e) { est.push_back(e); });
+  run_offline(a, g.nav, g.imu);
+  const AlignmentEstimate now = a.estimate();  // at the last sample processed
+  ASSERT_GE(est.size(), 2u);
+  const AlignmentEstimate& fin = est.back();
+  const AlignmentEstimate& grid = est[est.size() - 2];  // the last one on the 10 Hz grid
+  EXPECT_EQ(now.stamp_ns, g.imu.back().stamp_ns);
+  EXPECT_GT(fin.stamp_ns, grid.stamp_ns);
+  EXPECT_LT(fin.stamp_ns, now.stamp_ns);         // an earlier sample's ...
+  EXPECT_EQ(fin.att_updates, now.att_updates);   // ... with no update after it ...
+  EXPECT_GT(fin.att_updates, grid.att_updates);  // ... and one more than the grid state's,
+  const double sig_fin = fin.zeta_sigma_rad.maxCoeff(), sig_now = now.zeta_sigma_rad.maxCoeff();
+  EXPECT_LT(sig_fin, sig_now);  // so σ without the growth since
+  // on the σ of the grid state (which also followed an update), to a small part of the growth
+  EXPECT_LT(std::fabs(sig_fin - grid.zeta_sigma_rad.maxCoeff()), 0.1 * (sig_now - sig_fin));
+  EXPECT_EQ(fin.seq, grid.seq + 1);
+}

@@ -168,7 +168,8 @@ class Aligner {
   /// ±2^62 ns): counted in bad_samples, logged, nothing else changes.
   bool push_imu(const core::ImuIncrement& s);
   /// End of input: flushes the denoiser, processes every pending sample (coasting where no MINS
-  /// data covers it) and delivers a final estimate.
+  /// data covers it) and delivers a final estimate: the one right after the last measurement
+  /// update, if no later one was delivered (a state between updates carries the σ grown since).
   void finish();
   /// Restarts the alignment (filter, denoiser, pending data); counters and seq continue.
   void reset();
