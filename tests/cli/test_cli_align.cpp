@@ -102,6 +102,13 @@ TEST(CliAlign, OfflineEqualsTheInProcessAlignerToTheLastBit) {
     EXPECT_EQ(row.at("att_updates"), e.att_updates);
     EXPECT_EQ(row.at("health"), e.health);
     EXPECT_EQ(row.at("denoise_delay_s"), v == "vatt-wavelet" ? 2.325 : 0.0);
+    // one row per state: time stamps and sequence numbers strictly increase, to the last row
+    const auto states = io::read_state_csv(out.string(), 1);
+    ASSERT_GT(states.size(), 400u) << v;
+    for (std::size_t i = 1; i < states.size(); ++i) {
+      ASSERT_GT(states[i].stamp_ns, states[i - 1].stamp_ns) << v << " row " << i;
+      ASSERT_EQ(states[i].seq, states[i - 1].seq + 1) << v << " row " << i;
+    }
     // and the estimate is the truth to a fraction of an arcminute (43 s, one turn)
     const core::Vec3 zeta_true = f.sim.simu[0].truth.back().zeta_stat_rad + f.sim.simu[0].truth.back().zeta_flex_rad;
     if (v != "vatt-wavelet") {
