@@ -134,6 +134,10 @@ void register_align(CLI::App& app, Context& ctx) {
       ->capture_default_str();
   sub->add_option("--node-name", o->node_name,
                   "live: this aligner's name in every AlignmentState it publishes (producer; default host:pid)");
+  sub->add_option("--stage-times", o->stage_times_path,
+                  "live: write FILE (CSV, steady clock ns) with, per state published, when its SIMU sample was "
+                  "taken and dequeued, what released it, and when it was written (tadds latency pipeline "
+                  "--breakdown)");
   sub->add_option("--mins-source", o->mins_source_id,
                   "live: follow this NavSolution source_id (default: the installation's mins.source_id, else the "
                   "first seen)");

@@ -20,6 +20,7 @@
 #include "align_common.hpp"
 #include "dds_security.hpp"
 #include "signals.hpp"
+#include "tadds/core/files.hpp"
 #include "tadds/core/units.hpp"
 #include "tadds/dds/alignment_node.hpp"
 #include "tadds/dds/participant.hpp"
@@ -60,6 +61,10 @@ class AlignLive {
     if (!node.wait_for_acknowledgments(std::chrono::seconds(2)))
       spdlog::warn("align: not every AlignmentState reader acknowledged the final states within 2 s");
     for (auto& [id, w] : csv_) w->close();
+    if (!o_.stage_times_path.empty()) {
+      core::write_file_atomic(o_.stage_times_path, std::string(dds::kStageTimesCsvHeader) + "\n" + stage_rows_,
+                              "stage times");
+    }
     return report(node, part, why);
   }
 
@@ -95,6 +100,11 @@ class AlignLive {
     }
     cfg_.on_state = [this](const pipeline::AlignmentEstimate& e) { on_state(e); };
     cfg_.on_log = log_to_spdlog;
+    if (!o_.stage_times_path.empty()) {
+      cfg_.on_stage_times = [this](std::uint32_t id, const dds::StageTimes& t) {
+        stage_rows_ += dds::stage_times_csv_row(id, t) + "\n";
+      };
+    }
   }
 
   /// Worker thread of the node. A file that cannot be written is reported once (the alignment and
@@ -213,6 +223,7 @@ class AlignLive {
   std::map<std::uint32_t, core::TimeNs> first_ns_;
   std::vector<double> row_;
   std::set<std::uint32_t> failed_;
+  std::string stage_rows_;  // --stage-times, written at the end
 };
 
 }  // namespace

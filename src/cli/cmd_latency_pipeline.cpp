@@ -5,15 +5,22 @@
 // coordinated omission; latency counts from the intended send time) and reads the states; the alignment participant is
 // a `tadds align` child process (--placement ipc, default) or an AlignmentNode in this process (inproc). One clock:
 // both ends of each measurement are taken here (steady clock), so the figure is one way.
+// --breakdown: the alignment participant also reports, per state, when its SIMU sample was taken
+// and dequeued, what released the state and when it was written (dds::StageTimes, the same
+// steady clock: CLOCK_MONOTONIC is one time line for every process on the host), and the total
+// is split into stages.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <sys/prctl.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <condition_variable>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -45,6 +52,7 @@ struct PipelineOptions {
   double duration_s = 30.0;
   double warmup_s = 3.0;
   std::string out_dir;
+  bool breakdown = false;
 };
 
 std::int64_t now_ns() {
@@ -95,7 +103,10 @@ class PipelineRun {
       cv_.wait_for(lk, std::chrono::seconds(3), [&] { return last_state_ns_ + period + delay_ns_ >= last; });
     }
     node_.reset();
-    if (o_.placement == "ipc") sup_.stop_all(std::chrono::seconds(5));
+    if (o_.placement == "ipc") {
+      sup_.stop_all(std::chrono::seconds(5));
+      if (o_.breakdown) read_stage_file();
+    }
     return report();
   }
 
@@ -113,6 +124,7 @@ class PipelineRun {
         ++unmatched_;
       } else if (m.stamp_ns() >= core::s_to_ns(o_.warmup_s)) {
         lat_ns_.push_back(static_cast<double>(t - it->second) - m.denoise_delay_s() * 1e9);
+        if (o_.breakdown) received_[m.stamp_ns()] = t;
       }
     }
     cv_.notify_all();
@@ -140,6 +152,11 @@ class PipelineRun {
                                        "--variant",
                                        o_.variant,
                                        "--exit-when-done"};
+      if (o_.breakdown) {
+        stage_path_ =
+            (std::filesystem::temp_directory_path() / ("tadds-latency-pipeline-" + tag_ + "-stages.csv")).string();
+        argv.insert(argv.end(), {"--stage-times", stage_path_});
+      }
       const auto common = dds_args(o_.dds);
       argv.insert(argv.end(), common.begin(), common.end());
       sup_.spawn("align", argv,
@@ -152,6 +169,12 @@ class PipelineRun {
       for (auto& st : cfg.installation.stations) st.filter.model = o_.variant;
       cfg.sensor_ids = {sc_.simu[0].sensor_id};
       cfg.resume = false;
+      if (o_.breakdown) {
+        cfg.on_stage_times = [this](std::uint32_t, const dds::StageTimes& t) {
+          std::lock_guard<std::mutex> lk(mu_);
+          stages_[t.stamp_ns] = t;
+        };
+      }
       node_ = std::make_unique<dds::AlignmentNode>(qos, o_.dds.domain, cfg);
     }
   }
@@ -161,7 +184,11 @@ class PipelineRun {
   core::TimeNs publish(const sim::SimResult& r, dds::MinsPublisher& mins, dds::SimuPublisher& simu) {
     const auto& imu = r.simu[0].imu;
     const core::TimeNs end_ns = core::s_to_ns(o_.duration_s);
+    slack_off();
     const auto t0 = std::chrono::steady_clock::now() + std::chrono::milliseconds(100);
+    // One thread, one wake-up per instant: the MINS solution of an instant is written first, then
+    // the SIMU sample (on these 2 vCPUs a second publishing thread costs a second wake-up at the same
+    // instant and made the state later, not earlier); the breakdown's "release" shows that cost.
     std::size_t i = 0, k = 0;
     core::TimeNs last = 0;
     while (!stop_requested()) {
@@ -169,23 +196,116 @@ class PipelineRun {
       const core::TimeNs st = nav_next ? r.mins[i].stamp_ns : (k < imu.size() ? imu[k].stamp_ns : end_ns);
       if (st >= end_ns) break;
       const auto due = t0 + std::chrono::nanoseconds(st);
-      std::this_thread::sleep_until(due);
-      max_late_s_ =
-          std::max(max_late_s_, std::chrono::duration<double>(std::chrono::steady_clock::now() - due).count());
+      wait_until(due);
       if (nav_next) {
         mins.publish(r.mins[i++]);
-      } else {
-        {
-          // From the intended send time (as the ping-pong cases): a late release counts as latency,
-          // and a sample published late cannot make the delay-subtracted figure negative.
-          std::lock_guard<std::mutex> lk(mu_);
-          sent_[imu[k].stamp_ns] = std::chrono::duration_cast<std::chrono::nanoseconds>(due.time_since_epoch()).count();
-        }
-        last = imu[k].stamp_ns;
-        simu.publish(imu[k++]);
+        continue;
       }
+      {
+        // From the intended send time (as the ping-pong cases): a late release counts as latency,
+        // and a sample published late cannot make the delay-subtracted figure negative.
+        std::lock_guard<std::mutex> lk(mu_);
+        sent_[imu[k].stamp_ns] = std::chrono::duration_cast<std::chrono::nanoseconds>(due.time_since_epoch()).count();
+        if (o_.breakdown) called_[imu[k].stamp_ns] = now_ns();
+      }
+      last = imu[k].stamp_ns;
+      simu.publish(imu[k++]);
     }
     return last;
+  }
+
+  /// Wake at the due time, not up to the default 50 us of timer slack after it (this thread only).
+  static void slack_off() { ::prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL); }
+
+  void wait_until(std::chrono::steady_clock::time_point due) {
+    std::this_thread::sleep_until(due);
+    const double late_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - due).count();
+    std::lock_guard<std::mutex> lk(mu_);
+    max_late_s_ = std::max(max_late_s_, late_s);
+  }
+
+  /// The child's --stage-times file (removed once read).
+  void read_stage_file() {
+    std::ifstream in(stage_path_);
+    if (!in) {
+      std::cerr << "tadds latency pipeline: the alignment process wrote no stage times (" << stage_path_ << ")\n";
+      return;
+    }
+    std::string line;
+    std::getline(in, line);  // header
+    std::lock_guard<std::mutex> lk(mu_);
+    while (std::getline(in, line)) {
+      dds::StageTimes t;
+      unsigned id = 0;
+      int after = 0;
+      long long v[8] = {};
+      if (std::sscanf(line.c_str(), "%u,%lld,%lld,%lld,%d,%lld,%lld,%lld,%lld", &id, &v[0], &v[1], &v[2], &after, &v[3],
+                      &v[4], &v[5], &v[6]) != 9)
+        continue;
+      t.stamp_ns = v[0];
+      t.imu_taken_ns = v[1];
+      t.imu_dequeued_ns = v[2];
+      t.after_mins = after != 0;
+      t.trigger_taken_ns = v[3];
+      t.trigger_dequeued_ns = v[4];
+      t.write_start_ns = v[5];
+      t.write_done_ns = v[6];
+      stages_[t.stamp_ns] = t;
+    }
+    in.close();
+    std::error_code ec;
+    std::filesystem::remove(stage_path_, ec);
+  }
+
+  /// The total split into stages, per state measured (all of one steady clock).
+  nlohmann::json breakdown() {
+    struct Stage {
+      const char* name;
+      const char* what;
+      std::vector<double> ns;
+    };
+    std::vector<Stage> st = {
+        {"release", "intended send time -> SimuPublisher::publish called (wake-up, the MINS write before it)", {}},
+        {"imu_trip", "publish called -> the aligner's reader took the sample (write, trip, listener)", {}},
+        {"queue", "taken -> dequeued by the aligner's worker (wake-up)", {}},
+        {"mins_wait", "dequeued -> the bracketing MINS sample dequeued (0 if it was there)", {}},
+        {"filter", "the releasing sample dequeued -> the estimate handed over (filter step, update)", {}},
+        {"state_trip", "AlignmentState write called -> this process's reader received it", {}},
+        {"(write call)", "AlignmentState write call: returns after the send (within state_trip)", {}},
+    };
+    std::size_t joined = 0, released_by_mins = 0;
+    std::lock_guard<std::mutex> lk(mu_);
+    for (const auto& [stamp, recv] : received_) {
+      const auto sent = sent_.find(stamp), wr = called_.find(stamp);
+      const auto sg = stages_.find(stamp);
+      if (sent == sent_.end() || wr == called_.end() || sg == stages_.end() || sg->second.imu_taken_ns == 0) continue;
+      const dds::StageTimes& t = sg->second;
+      ++joined;
+      released_by_mins += t.after_mins;
+      const std::int64_t released = t.after_mins ? t.trigger_dequeued_ns : t.imu_dequeued_ns;
+      const std::int64_t points[] = {sent->second,     wr->second, t.imu_taken_ns, t.imu_dequeued_ns, released,
+                                     t.write_start_ns, recv};
+      for (std::size_t i = 0; i + 1 < st.size(); ++i)
+        st[i].ns.push_back(static_cast<double>(points[i + 1] - points[i]));
+      st.back().ns.push_back(static_cast<double>(t.write_done_ns - t.write_start_ns));
+    }
+    nlohmann::json j = {
+        {"states_joined", joined}, {"released_by_mins", released_by_mins}, {"stages", nlohmann::json::array()}};
+    if (joined == 0) {
+      std::cout << "  breakdown: no state could be joined with its stage times\n";
+      return j;
+    }
+    std::cout << fmt::format("  breakdown over {} states ({} released by their MINS sample) [us]:\n", joined,
+                             released_by_mins);
+    std::cout << fmt::format("    {:<12} {:>8} {:>8} {:>8} {:>8}  {}\n", "stage", "p50", "p90", "p99", "mean",
+                             "from -> to");
+    for (const Stage& x : st) {
+      const auto s = tadds::latency::summarize(x.ns, x.name);
+      std::cout << fmt::format("    {:<12} {:>8.1f} {:>8.1f} {:>8.1f} {:>8.1f}  {}\n", x.name, s.p50 * 1e-3,
+                               s.p90 * 1e-3, s.p99 * 1e-3, s.mean * 1e-3, x.what);
+      j["stages"].push_back({{"stage", x.name}, {"what", x.what}, {"ns", tadds::latency::to_json(s)}});
+    }
+    return j;
   }
 
   int report() {
@@ -216,6 +336,7 @@ class PipelineRun {
         "  latency [us]: min {:.0f}  p50 {:.0f}  p90 {:.0f}  p99 {:.0f}  p99.9 {:.0f}  max {:.0f}  mean {:.0f}  stdev "
         "{:.0f}\n",
         us(s.min), us(s.p50), us(s.p90), us(s.p99), us(s.p999), us(s.max), us(s.mean), us(s.stdev));
+    const nlohmann::json stages = o_.breakdown ? breakdown() : nlohmann::json();
     if (!o_.out_dir.empty()) {
       std::filesystem::create_directories(o_.out_dir);
       std::string csv = "latency_ns\n";
@@ -232,6 +353,7 @@ class PipelineRun {
                           {"states", n_states},
                           {"denoise_delay_s", denoise_delay_s_},
                           {"latency_ns", tadds::latency::to_json(s)}};
+      if (o_.breakdown) j["breakdown"] = stages;
       core::write_file_atomic((std::filesystem::path(o_.out_dir) / "pipeline_summary.json").string(), j.dump(2) + "\n",
                               "summary");
       std::cout << "  raw data and summary in " << o_.out_dir << "\n";
@@ -247,6 +369,11 @@ class PipelineRun {
   std::mutex mu_;
   std::condition_variable cv_;
   std::unordered_map<core::TimeNs, std::int64_t> sent_;  // IMU stamp -> intended publication time
+  // --breakdown: IMU stamp -> publish() called; state stamp -> received; the node's stage times
+  std::unordered_map<core::TimeNs, std::int64_t> called_;
+  std::map<core::TimeNs, std::int64_t> received_;
+  std::unordered_map<core::TimeNs, dds::StageTimes> stages_;
+  std::string stage_path_;
   std::vector<double> lat_ns_;
   std::uint64_t states_ = 0, unmatched_ = 0;
   double denoise_delay_s_ = 0.0;
@@ -275,9 +402,18 @@ void register_latency_pipeline(CLI::App& latency, Context& ctx) {
   sub->add_option("--warmup", o->warmup_s, "seconds at the start not measured (discovery, initialisation)")
       ->capture_default_str();
   sub->add_option("--out", o->out_dir, "directory for pipeline_raw.csv and pipeline_summary.json");
+  sub->add_flag("--breakdown", o->breakdown,
+                "split the latency into stages (publish, IMU trip, queue, MINS wait, filter, state write, state trip) "
+                "from the alignment participant's stage times: p50/p90/p99 per stage");
   add_dds_options(*sub, o->dds);
   add_profile_option(*sub, "--qos-imu-writer", o->dds.profiles.imu_writer, "ImuSample writer");
   add_profile_option(*sub, "--qos-imu-reader", o->dds.profiles.imu_reader, "ImuSample reader (alignment side)");
+  add_profile_option(*sub, "--qos-nav-writer", o->dds.profiles.nav_writer, "NavSolution writer");
+  add_profile_option(*sub, "--qos-nav-reader", o->dds.profiles.nav_reader, "NavSolution reader (alignment side)");
+  add_profile_option(*sub, "--qos-alignment-writer", o->dds.profiles.alignment_writer,
+                     "AlignmentState writer (alignment side)");
+  add_profile_option(*sub, "--qos-alignment-reader", o->dds.profiles.alignment_reader,
+                     "AlignmentState reader (this process)");
   sub->callback([o, &ctx] { ctx.exit_code = PipelineRun(*o)(); });
 }
 

@@ -33,11 +33,18 @@ std::int64_t steady_ns() {
 }
 }  // namespace
 
+std::string stage_times_csv_row(std::uint32_t sensor_id, const StageTimes& t) {
+  return fmt::format("{},{},{},{},{},{},{},{},{}", sensor_id, t.stamp_ns, t.imu_taken_ns, t.imu_dequeued_ns,
+                     t.after_mins ? 1 : 0, t.trigger_taken_ns, t.trigger_dequeued_ns, t.write_start_ns,
+                     t.write_done_ns);
+}
+
 struct AlignmentNode::Impl {
   struct NavItem {
     core::NavSample s;
     std::uint32_t source_id;
     fdds::InstanceHandle_t publication;
+    std::int64_t arrival_ns;  ///< steady clock when taken
   };
   struct ImuItem {
     core::ImuIncrement s;
@@ -91,6 +98,8 @@ struct AlignmentNode::Impl {
   Sensor* sensor(std::uint32_t id, core::TimeNs first_ns);
   void new_aligner(std::uint32_t id, Sensor& s, core::TimeNs first_ns, bool may_resume);
   void publish(std::uint32_t id, const pipeline::AlignmentEstimate& e);
+  void note_item_times(const Item& item);
+  void stage_times(std::uint32_t id, const pipeline::AlignmentEstimate& e, std::int64_t start, std::int64_t done) const;
   void on_event(const EndpointEvent& e, bool imu);
   void log(pipeline::LogLevel level, const std::string& msg) const;
 
@@ -129,6 +138,19 @@ struct AlignmentNode::Impl {
   std::set<std::pair<fdds::InstanceHandle_t, std::uint32_t>> unverified_logged_;
 
   std::map<std::uint32_t, pipeline::AlignmentEstimate> network_states_;  ///< newest per sensor (resume)
+
+  // Stage times (cfg_.on_stage_times): the item being handled, and the recent SIMU samples'.
+  struct ItemTimes {
+    bool nav = false;
+    std::int64_t taken_ns = 0, dequeued_ns = 0;
+  };
+  ItemTimes current_;
+  struct ImuTimes {
+    std::uint32_t sensor_id;
+    core::TimeNs stamp_ns;
+    std::int64_t taken_ns, dequeued_ns;
+  };
+  std::deque<ImuTimes> recent_imu_;  ///< the last samples (a state may wait for its MINS sample)
 
   std::unique_ptr<Writer<tadds::AlignmentState>> state_writer_;
   fdds::InstanceHandle_t own_writer_{};
@@ -210,7 +232,7 @@ void AlignmentNode::Impl::start() {
         *participant_, cfg_.topics.nav, cfg_.profiles.nav_reader,
         [this](const tadds::NavSolution& m, const fdds::SampleInfo& info) {
           any_sample_ = true;
-          enqueue(NavItem{from_msg(m), m.source_id(), info.publication_handle});
+          enqueue(NavItem{from_msg(m), m.source_id(), info.publication_handle, steady_ns()});
         },
         [this](const EndpointEvent& e) { on_event(e, false); });
     imu_reader_ = std::make_unique<Reader<tadds::ImuSample>>(
@@ -299,6 +321,7 @@ void AlignmentNode::Impl::worker() {
     queue_.pop_front();
     busy_ = true;
     lk.unlock();
+    if (cfg_.on_stage_times) note_item_times(item);
     std::visit([this](const auto& x) { handle(x); }, item);
     lk.lock();
     busy_ = false;
@@ -695,7 +718,40 @@ void AlignmentNode::Impl::handle(const FinishItem&) {
   for (auto& [id, s] : sensors_) aligner_counters_[id] = s.aligner->counters();
 }
 
+void AlignmentNode::Impl::note_item_times(const Item& item) {
+  const std::int64_t now = steady_ns();
+  if (const auto* imu = std::get_if<ImuItem>(&item)) {
+    current_ = {false, imu->arrival_ns, now};
+    recent_imu_.push_back({imu->sensor_id, imu->s.stamp_ns, imu->arrival_ns, now});
+    if (recent_imu_.size() > 1024) recent_imu_.pop_front();
+  } else if (const auto* nav = std::get_if<NavItem>(&item)) {
+    current_ = {true, nav->arrival_ns, now};
+  } else {
+    current_ = {false, 0, now};
+  }
+}
+
+void AlignmentNode::Impl::stage_times(std::uint32_t id, const pipeline::AlignmentEstimate& e, std::int64_t start,
+                                      std::int64_t done) const {
+  StageTimes t;
+  t.stamp_ns = e.stamp_ns;
+  for (auto it = recent_imu_.rbegin(); it != recent_imu_.rend(); ++it) {
+    if (it->sensor_id == id && it->stamp_ns == e.stamp_ns) {
+      t.imu_taken_ns = it->taken_ns;
+      t.imu_dequeued_ns = it->dequeued_ns;
+      break;
+    }
+  }
+  t.after_mins = current_.nav;
+  t.trigger_taken_ns = current_.taken_ns;
+  t.trigger_dequeued_ns = current_.dequeued_ns;
+  t.write_start_ns = start;
+  t.write_done_ns = done;
+  cfg_.on_stage_times(id, t);
+}
+
 void AlignmentNode::Impl::publish(std::uint32_t id, const pipeline::AlignmentEstimate& e_in) {
+  const std::int64_t start_ns = cfg_.on_stage_times ? steady_ns() : 0;
   pipeline::AlignmentEstimate e = e_in;
   auto it = sensors_.find(id);
   if (it != sensors_.end()) {
@@ -703,16 +759,19 @@ void AlignmentNode::Impl::publish(std::uint32_t id, const pipeline::AlignmentEst
     it->second.latest = e;
   }
   bool ok = true;
+  std::int64_t done_ns = 0;
   if (state_writer_) {
     tadds::AlignmentState m = to_msg(e);
     m.producer(node_name_);
     ok = state_writer_->write(m);
+    if (cfg_.on_stage_times) done_ns = steady_ns();
   }
   {
     std::lock_guard<std::mutex> lk(mutex_);
     latest_[id] = e;
     if (state_writer_) ++(ok ? counters_.states_published : counters_.write_failures);
   }
+  if (cfg_.on_stage_times && ok && state_writer_) stage_times(id, e, start_ns, done_ns);
   if (!ok) log(pipeline::LogLevel::kWarn, fmt::format("alignment node: sensor {}: AlignmentState write failed", id));
   if (cfg_.on_state) cfg_.on_state(e);
 }

@@ -7,7 +7,7 @@ tadds_add_test(NAME test_cli_align SOURCES test_cli_align.cpp LIBS tadds_core LA
 add_dependencies(test_cli_align tadds)
 if(TADDS_WITH_DDS)
   # Starts `tadds run` (three more processes each): one at a time.
-  tadds_add_test(NAME test_e2e_processes SOURCES test_e2e_processes.cpp LIBS tadds_core LABELS dds
+  tadds_add_test(NAME test_e2e_processes SOURCES test_e2e_processes.cpp LIBS tadds_core nlohmann_json::nlohmann_json LABELS dds
                  PROPERTIES RESOURCE_LOCK tadds_e2e_processes)
   add_dependencies(test_e2e_processes tadds)
 endif()

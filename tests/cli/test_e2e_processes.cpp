@@ -14,6 +14,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <string>
 #include <thread>
@@ -256,5 +257,34 @@ TEST(EndToEnd, PipelineLatencyShortRunReportsPercentiles) {
     ASSERT_EQ(c.rc, 0) << c.out;
     EXPECT_NE(c.out.find("p50"), std::string::npos) << c.out;
     EXPECT_NE(c.out.find("unmatched 0"), std::string::npos) << c.out;
+  }
+}
+
+// --breakdown: every state measured is split into stages from the two processes' stage times
+// (one steady clock), which are never negative and add up to the state's latency.
+TEST(EndToEnd, PipelineLatencyBreakdownAddsUpToTheTotal) {
+  for (const char* placement : {"ipc", "inproc"}) {
+    const fs::path out = tmp_dir(std::string("pipeline_breakdown_") + placement);
+    const Cmd c = run(std::string("latency pipeline --duration 5 --warmup 2 --breakdown --placement ") + placement +
+                      " --out " + out.string() + dds_args());
+    ASSERT_EQ(c.rc, 0) << c.out;
+    EXPECT_NE(c.out.find("breakdown over"), std::string::npos) << c.out;
+    const nlohmann::json j = nlohmann::json::parse(std::ifstream(out / "pipeline_summary.json"));
+    const auto& b = j.at("breakdown");
+    const std::size_t measured = j.at("latency_ns").at("count");
+    EXPECT_GT(measured, 20u) << placement;
+    EXPECT_EQ(b.at("states_joined").get<std::size_t>(), measured) << placement;
+    double sum_of_means = 0.0;
+    std::vector<std::string> names;
+    for (const auto& st : b.at("stages")) {
+      const std::string name = st.at("stage");
+      names.push_back(name);
+      EXPECT_EQ(st.at("ns").at("count").get<std::size_t>(), measured) << name;
+      EXPECT_GE(st.at("ns").at("min").get<double>(), 0.0) << placement << " " << name;
+      if (name[0] != '(') sum_of_means += st.at("ns").at("mean").get<double>();  // "(...)": within another
+    }
+    EXPECT_EQ(names, (std::vector<std::string>{"release", "imu_trip", "queue", "mins_wait", "filter", "state_trip",
+                                               "(write call)"}));
+    EXPECT_NEAR(sum_of_means, j.at("latency_ns").at("mean").get<double>(), 1.0) << placement;
   }
 }

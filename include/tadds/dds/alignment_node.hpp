@@ -72,6 +72,26 @@ namespace tadds::dds {
 /// consecutive ids as "1-32", joined by commas; "" for an empty list (no filter).
 std::string sensor_filter_expression(std::vector<std::uint32_t> ids);
 
+/// Where an AlignmentState's latency goes inside the node (steady clock [ns], CLOCK_MONOTONIC: the
+/// same time line for every process on the host, so another process can join these with its own
+/// send and receive times). 0 where unknown.
+struct StageTimes {
+  core::TimeNs stamp_ns = 0;             ///< the state's stamp (its last SIMU sample)
+  std::int64_t imu_taken_ns = 0;         ///< that SIMU sample taken from the reader (listener thread)
+  std::int64_t imu_dequeued_ns = 0;      ///< ... and taken from the queue by the worker
+  bool after_mins = false;               ///< the state was released by a MINS sample (it waited for it)
+  std::int64_t trigger_taken_ns = 0;     ///< the sample whose handling published the state: taken ...
+  std::int64_t trigger_dequeued_ns = 0;  ///< ... and dequeued (= the IMU sample's if !after_mins)
+  std::int64_t write_start_ns = 0;       ///< the estimate handed to the node (filter done)
+  std::int64_t write_done_ns = 0;        ///< DataWriter::write returned
+};
+
+/// The CSV form of StageTimes (`tadds align --stage-times`): the header line and one row.
+inline constexpr const char* kStageTimesCsvHeader =
+    "sensor_id,stamp_ns,imu_taken_ns,imu_dequeued_ns,after_mins,trigger_taken_ns,trigger_dequeued_ns,"
+    "write_start_ns,write_done_ns";
+std::string stage_times_csv_row(std::uint32_t sensor_id, const StageTimes& t);
+
 struct AlignmentNodeConfig {
   TopicNames topics;
   ProfileNames profiles;
@@ -112,6 +132,8 @@ struct AlignmentNodeConfig {
   double nav_history_s = 30.0;
   /// Every new estimate (worker thread; keep it short).
   std::function<void(const pipeline::AlignmentEstimate&)> on_state;
+  /// Stage times of every state published (worker thread; unset: not taken, no cost).
+  std::function<void(std::uint32_t sensor_id, const StageTimes&)> on_stage_times;
   /// Log lines of the node and of its Aligners (worker or Fast DDS thread; must be thread-safe).
   std::function<void(pipeline::LogLevel, const std::string&)> on_log;
   /// DDS-Security: the identity a sensor's writer must be authenticated as, i.e. the common name
