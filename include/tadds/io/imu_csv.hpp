@@ -3,11 +3,11 @@
 //
 //   t_s,dt_s,seq,dtheta_x_rad,dtheta_y_rad,dtheta_z_rad,dv_x_mps,dv_y_mps,dv_z_mps,status
 //
-// t_s is the end of the interval [s] on the common time base (read back to the exact ns);
-// dt_s the interval [s]; dtheta_* angle increments [rad] and dv_* velocity increments [m/s] in the
-// IMU's body frame. seq and status are optional on input (default: row index, 0).
-// Reading rejects non-finite values, dt_s <= 0 and time stamps that do not increase, naming the
-// file, line and column.
+// t_s is the end of the interval [s] on the common time base (read back to the exact ns for |t| < 2^51 ns, ~26 days;
+// within 250 ns on a Unix-epoch time base: docs/conventions.md); dt_s the interval [s]; dtheta_* angle increments [rad]
+// and dv_* velocity increments [m/s] in the IMU's body frame. seq and status are optional on input (default: row index,
+// 0). Reading rejects non-finite values, dt_s <= 0 and time stamps that do not increase, naming the file, line and
+// column.
 
 #include <optional>
 #include <string>
