@@ -42,8 +42,10 @@ struct AlignOptions {
   double imu_deadline_periods = 3.0;  ///< the node's own IMU deadline [sample periods] (0: off)
   bool resume = true;                 ///< resume from the latest state of each sensor (network, --out-dir)
   double resume_max_age_s = 60.0;
-  std::string node_name;         ///< live: --node-name, the producer of the states ("": host:pid)
-  std::string stage_times_path;  ///< live: --stage-times, a CSV of where each state's latency went
+  std::string node_name;  ///< live: --node-name, the producer of the states ("": host:pid)
+  std::string stage_times_path;
+  bool sensor_content_filter = true;  ///< live: --no-sensor-filter turns the content filter off  ///< live:
+                                      ///< --stage-times, a CSV of where each state's latency went
   DdsOptions dds;
 };
 

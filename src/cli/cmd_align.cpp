@@ -134,6 +134,9 @@ void register_align(CLI::App& app, Context& ctx) {
       ->capture_default_str();
   sub->add_option("--node-name", o->node_name,
                   "live: this aligner's name in every AlignmentState it publishes (producer; default host:pid)");
+  sub->add_flag("!--no-sensor-filter", o->sensor_content_filter,
+                "live, with --sensor-id: subscribe to every sensor's IMU data and drop the others here, instead of "
+                "the content-filtered topic (to measure what the filter saves)");
   sub->add_option("--stage-times", o->stage_times_path,
                   "live: write FILE (CSV, steady clock ns) with, per state published, when its SIMU sample was "
                   "taken and dequeued, what released it, and when it was written (tadds latency pipeline "

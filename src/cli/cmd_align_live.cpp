@@ -81,6 +81,7 @@ class AlignLive {
     cfg_.profiles = o_.dds.profiles;
     cfg_.installation = inst_;
     cfg_.sensor_ids = o_.sensor_ids;
+    cfg_.sensor_content_filter = o_.sensor_content_filter;
     cfg_.mins_source_id = o_.mins_source_id;
     cfg_.imu_deadline_periods = o_.imu_deadline_periods;
     cfg_.warm_start = warm_start_of(o_, inst_);

@@ -241,7 +241,8 @@ void AlignmentNode::Impl::start() {
           any_sample_ = true;
           enqueue(ImuItem{from_msg(m), m.sensor_id(), info.instance_handle, info.publication_handle, steady_ns()});
         },
-        [this](const EndpointEvent& e) { on_event(e, true); }, sensor_filter_expression(cfg_.sensor_ids));
+        [this](const EndpointEvent& e) { on_event(e, true); },
+        sensor_filter_expression(cfg_.sensor_content_filter ? cfg_.sensor_ids : std::vector<std::uint32_t>{}));
     // The node's own IMU deadline only where Fast DDS has none and the stream is a live one.
     const fdds::DataReaderQos q = imu_reader_->get()->get_qos();
     node_deadline_ = cfg_.imu_deadline_periods > 0.0 && q.deadline().period == eprosima::fastrtps::c_TimeInfinite &&

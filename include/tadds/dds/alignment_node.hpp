@@ -105,6 +105,9 @@ struct AlignmentNodeConfig {
   /// several nodes can share the SIMUs of one aircraft and each receives only its own IMU data
   /// (Fast DDS filters on the writer's side for remote readers).
   std::vector<std::uint32_t> sensor_ids;
+  /// With sensor_ids: subscribe through the content filter (false: the plain topic, every sensor's
+  /// data delivered and the others' dropped here as unknown_sensor; for comparisons).
+  bool sensor_content_filter = true;
   /// Per sensor, a start from an earlier estimate instead of the installation's tolerances
   /// (config::warm_start_prior of a calibration file).
   std::map<std::uint32_t, config::StationPrior> warm_start;
