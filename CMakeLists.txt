@@ -90,7 +90,7 @@ set(TADDS_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/tadds)
 # Headers: each installed library installs its own FILE_SET (src/CMakeLists.txt); nothing else.
 install(FILES qos/tadds_qos.xml DESTINATION ${TADDS_INSTALL_QOS_DIR})
 install(FILES qos/tadds_latency_qos.xml DESTINATION ${TADDS_INSTALL_QOS_DIR})  # `tadds latency`'s
-install(PROGRAMS scripts/security-init.sh scripts/plot_run.py scripts/plot_montecarlo.py scripts/plot_latency.py
+install(PROGRAMS scripts/security-init.sh scripts/plot_run.py scripts/plot_montecarlo.py scripts/plot_evaluate.py scripts/plot_latency.py
         DESTINATION ${CMAKE_INSTALL_DATADIR}/tadds/scripts)
 install(DIRECTORY idl/ DESTINATION ${CMAKE_INSTALL_DATADIR}/tadds/idl FILES_MATCHING PATTERN "*.idl")
 install(EXPORT taddsTargets NAMESPACE tadds:: DESTINATION ${TADDS_CMAKE_DIR})

@@ -108,4 +108,15 @@ std::vector<EvalRow> evaluate(const std::vector<EvalRun>& runs, const std::vecto
   return rows;
 }
 
+std::vector<SeriesPoint> error_series(const EvalRun& run, Scored q) {
+  std::vector<SeriesPoint> out;
+  out.reserve(run.states.size());
+  for (const pipeline::AlignmentEstimate& e : run.states) {
+    const auto* tr = nearest(run.truth, e.stamp_ns, [](const sim::SimuTruthSample& x) { return x.stamp_ns; });
+    if (!tr || std::llabs(tr->stamp_ns - e.stamp_ns) > 1'000'000) continue;
+    out.push_back({core::ns_to_s(e.stamp_ns), error_of(q, e, *tr)});
+  }
+  return out;
+}
+
 }  // namespace tadds::study

@@ -361,3 +361,57 @@ TEST(CliEvaluate, ScoresAStateFileAsTheLibraryDoes) {
   EXPECT_EQ(late.rc, 1);
   EXPECT_NE(late.out.find("no state within 0.5 s of t = 400 s"), std::string::npos) << late.out;
 }
+
+// A directory of runs is the same as naming their files; the series holds every state's error as
+// the library computes it, and the plot is drawn.
+TEST(CliEvaluate, ADirectoryOfRunsTheSeriesAndThePlot) {
+  const Files& f = files();
+  const fs::path runs = tmp_dir("cli_evaluate_runs");
+  fs::remove_all(runs);
+  std::vector<std::string> states, truths;
+  for (const std::string v : {"vatt", "v"}) {
+    const fs::path d = runs / ("run_" + v);
+    fs::create_directories(d);
+    io::write_simu_truth_csv((d / "simu_1_truth.csv").string(), f.sim.simu[0].initial, f.sim.simu[0].truth);
+    ASSERT_EQ(run("align --offline --mins " + f.nav.string() + " --simu " + f.imu.string() + " --out " +
+                  (d / "align_1.csv").string() + " --variant " + v + " --installation " + f.installation_file.string())
+                  .rc,
+              0);
+    states.push_back((d / "align_1.csv").string());
+    truths.push_back((d / "simu_1_truth.csv").string());
+  }
+  fs::create_directories(runs / "notes");  // neither file: skipped, and said
+  const Cmd named = run("evaluate --states " + states[0] + " " + states[1] + " --truth " + truths[0] + " " + truths[1] +
+                        " --at 20,40 --format csv");
+  const fs::path series = runs / "series.csv", png = runs / "errors.png";
+  const Cmd dir = run("evaluate --runs " + runs.string() + " --at 20,40 --format csv --series " + series.string() +
+                      " --plot " + png.string());
+  ASSERT_EQ(named.rc, 0) << named.out;
+  ASSERT_EQ(dir.rc, 0) << dir.out;
+  EXPECT_NE(dir.out.find("1 subdirectories without both files skipped: notes"), std::string::npos) << dir.out;
+  EXPECT_NE(dir.out.find(named.out.substr(0, named.out.size() - 1)), std::string::npos) << dir.out;  // same table
+  EXPECT_GT(fs::file_size(png), 10000u);
+  // the series: run 0 (run_v, the first in name order), ζ at each state, as error_series gives it
+  study::EvalRun r{states[1], io::read_state_csv(states[1], 1), io::read_simu_truth_csv(truths[1])};
+  const auto want = study::error_series(r, study::Scored::kZeta);
+  ASSERT_GT(want.size(), 400u);
+  std::ifstream in(series);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "run,quantity,unit,t_s,err_x,err_y,err_z,sigma_x,sigma_y,sigma_z");
+  std::size_t n = 0;
+  while (std::getline(in, line)) {
+    if (line.rfind("0,zeta,arcmin,", 0) != 0) continue;
+    ASSERT_LT(n, want.size());
+    const double k = 1.0 / units::kArcminToRad;
+    EXPECT_EQ(line, fmt::format("0,zeta,arcmin,{},{},{},{},{},{},{}", want[n].t_s, want[n].error.err.x() * k,
+                                want[n].error.err.y() * k, want[n].error.err.z() * k, want[n].error.sigma.x() * k,
+                                want[n].error.sigma.y() * k, want[n].error.sigma.z() * k));
+    ++n;
+  }
+  EXPECT_EQ(n, want.size());
+  const Cmd both =
+      run("evaluate --runs " + runs.string() + " --states " + states[0] + " --truth " + truths[0] + " --at 20");
+  EXPECT_EQ(both.rc, 1);
+  EXPECT_NE(both.out.find("--runs DIR or --states/--truth, not both"), std::string::npos) << both.out;
+}

@@ -52,4 +52,12 @@ struct EvalRow {
 std::vector<EvalRow> evaluate(const std::vector<EvalRun>& runs, const std::vector<double>& at_s,
                               double max_gap_s = 0.5);
 
+/// One state of a run scored against the truth at its stamp (states without truth within 1 ms
+/// are left out).
+struct SeriesPoint {
+  double t_s = 0.0;
+  AxisError error;
+};
+std::vector<SeriesPoint> error_series(const EvalRun& run, Scored q);
+
 }  // namespace tadds::study
