@@ -106,6 +106,8 @@ tadds::AlignmentState to_msg(const pipeline::AlignmentEstimate& e) {
   m.zeta_sigma_rad(arr(e.zeta_sigma_rad));
   m.zeta_stat_rad(arr(e.zeta_stat_rad));
   m.zeta_stat_sigma_rad(arr(e.zeta_stat_sigma_rad));
+  m.zeta_flex_rad(arr(e.zeta_flex_rad));
+  m.zeta_flex_sigma_rad(arr(e.zeta_flex_sigma_rad));
   m.vel_err_n_mps(arr(e.vel_err_n_mps));
   m.vel_err_sigma_n_mps(arr(e.vel_err_sigma_n_mps));
   m.accel_bias_b_mps2(arr(e.accel_bias_b_mps2));
@@ -143,6 +145,8 @@ pipeline::AlignmentEstimate from_msg(const tadds::AlignmentState& m) {
   e.zeta_sigma_rad = vec(m.zeta_sigma_rad());
   e.zeta_stat_rad = vec(m.zeta_stat_rad());
   e.zeta_stat_sigma_rad = vec(m.zeta_stat_sigma_rad());
+  e.zeta_flex_rad = vec(m.zeta_flex_rad());
+  e.zeta_flex_sigma_rad = vec(m.zeta_flex_sigma_rad());
   e.vel_err_n_mps = vec(m.vel_err_n_mps());
   e.vel_err_sigma_n_mps = vec(m.vel_err_sigma_n_mps());
   e.accel_bias_b_mps2 = vec(m.accel_bias_b_mps2());

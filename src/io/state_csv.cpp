@@ -31,6 +31,8 @@ std::vector<std::string> make_columns() {
   add3("zeta_sigma", "rad", "x", "y", "z");
   add3("zeta_stat", "rad", "x", "y", "z");
   add3("zeta_stat_sigma", "rad", "x", "y", "z");
+  add3("zeta_flex", "rad", "x", "y", "z");
+  add3("zeta_flex_sigma", "rad", "x", "y", "z");
   add3("vel_err", "mps", "n", "e", "d");
   add3("vel_err_sigma", "mps", "n", "e", "d");
   add3("accel_bias", "mps2", "x", "y", "z");
@@ -48,9 +50,10 @@ std::vector<std::string> make_columns() {
 template <class E>
 auto vectors(E& e) {
   return std::array{&e.mount_rpy_rad,           &e.phi_rad,           &e.phi_sigma_rad,           &e.zeta_rad,
-                    &e.zeta_sigma_rad,          &e.zeta_stat_rad,     &e.zeta_stat_sigma_rad,     &e.vel_err_n_mps,
-                    &e.vel_err_sigma_n_mps,     &e.accel_bias_b_mps2, &e.accel_bias_sigma_b_mps2, &e.gyro_bias_b_radps,
-                    &e.gyro_bias_sigma_b_radps, &e.lever_arm_err_a_m, &e.lever_arm_err_sigma_a_m};
+                    &e.zeta_sigma_rad,          &e.zeta_stat_rad,     &e.zeta_stat_sigma_rad,     &e.zeta_flex_rad,
+                    &e.zeta_flex_sigma_rad,     &e.vel_err_n_mps,     &e.vel_err_sigma_n_mps,     &e.accel_bias_b_mps2,
+                    &e.accel_bias_sigma_b_mps2, &e.gyro_bias_b_radps, &e.gyro_bias_sigma_b_radps, &e.lever_arm_err_a_m,
+                    &e.lever_arm_err_sigma_a_m};
 }
 
 }  // namespace
@@ -83,7 +86,11 @@ void StateCsvWriter::write(const pipeline::AlignmentEstimate& e) {
 }
 
 StateCsvReader::StateCsvReader(const std::string& path, std::uint32_t sensor_id) : csv_(path), sensor_id_(sensor_id) {
-  for (const std::string& c : state_csv_columns()) cols_.push_back(csv_.index(c));
+  for (const std::string& c : state_csv_columns()) {
+    // Files written before the flexure part was reported lack its columns: ζ_flex = ζ − ζ_stat, σ unknown (0).
+    const bool optional = c.rfind("zeta_flex", 0) == 0;
+    cols_.push_back(optional && !csv_.has(c) ? kAbsent : csv_.index(c));
+  }
 }
 
 std::optional<pipeline::AlignmentEstimate> StateCsvReader::next() {
@@ -100,6 +107,11 @@ std::optional<pipeline::AlignmentEstimate> StateCsvReader::next() {
     *q = core::Quat(w, x, y, z);
   }
   for (core::Vec3* x : vectors(e)) {
+    if (cols_[k] == kAbsent) {
+      k += 3;
+      *x = x == &e.zeta_flex_rad ? core::Vec3(e.zeta_rad - e.zeta_stat_rad) : core::Vec3::Zero();
+      continue;
+    }
     const double a = get(), b = get(), c = get();
     *x = core::Vec3(a, b, c);
   }

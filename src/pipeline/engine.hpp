@@ -226,9 +226,13 @@ class Engine final : public EngineBase {
     if constexpr (filter::kHasFlex<L>) {
       e.zeta_stat_rad = against_nominal(ekf_.x().template segment<3>(L::kZetaStat));
       e.zeta_stat_sigma_rad = sig(L::kZetaStat);
+      e.zeta_flex_rad = e.zeta_rad - e.zeta_stat_rad;  // the flexure state, as the reported total and static
+      e.zeta_flex_sigma_rad = sig(L::kZetaFlex);
     } else {
       e.zeta_stat_rad = e.zeta_rad;
       e.zeta_stat_sigma_rad = e.zeta_sigma_rad;
+      e.zeta_flex_rad.setZero();
+      e.zeta_flex_sigma_rad.setZero();
     }
     e.vel_err_n_mps = dv_removed_;
     e.vel_err_sigma_n_mps = sig(L::kDv);

@@ -1,13 +1,17 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <vector>
 
 #include "tadds/core/error.hpp"
 #include "tadds/core/rotations.hpp"
 #include "tadds/io/imu_csv.hpp"
 #include "tadds/io/nav_csv.hpp"
+#include "tadds/io/state_csv.hpp"
 #include "test_util.hpp"
 
 namespace fs = std::filesystem;
@@ -138,4 +142,61 @@ TEST(ImuCsv, CommentsAndBlankLinesAreSkipped) {
   EXPECT_EQ(out[0].dtheta_b_rad.x(), 1e-6);
   EXPECT_EQ(out[0].dv_b_mps.z(), -0.049);
   EXPECT_EQ(out[0].seq, 0U);
+}
+
+// The state file carries ζ, ζ_stat and ζ_flex with their σ exactly; a file written before ζ_flex
+// had columns reads with ζ_flex = ζ − ζ_stat and its σ 0.
+TEST(StateCsv, FlexurePartRoundTripsAndOlderFilesWithoutItRead) {
+  pipeline::AlignmentEstimate e;
+  e.sensor_id = 3;
+  e.seq = 7;
+  e.stamp_ns = 30'000'000'000;
+  e.zeta_rad = core::Vec3(1e-3, -2e-3, 3e-3);
+  e.zeta_stat_rad = core::Vec3(0.9e-3, -2.2e-3, 2.5e-3);
+  e.zeta_flex_rad = e.zeta_rad - e.zeta_stat_rad;
+  e.zeta_flex_sigma_rad = core::Vec3(1e-5, 2e-5, 3e-5);
+  const std::string path = tmp_file("state_flex.csv");
+  {
+    io::StateCsvWriter w(path, {});
+    w.write(e);
+    w.close();  // committed under its name only when closed
+  }
+  const auto back = io::read_state_csv(path, 3);
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].zeta_flex_rad, e.zeta_flex_rad);
+  EXPECT_EQ(back[0].zeta_flex_sigma_rad, e.zeta_flex_sigma_rad);
+  EXPECT_EQ(back[0].zeta_stat_rad, e.zeta_stat_rad);
+
+  // The same file without the six zeta_flex columns, as tadds wrote it before.
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  in.close();
+  std::vector<std::size_t> drop;
+  std::string old;
+  for (const std::string& l : lines) {
+    if (l.empty() || l[0] == '#') continue;
+    std::vector<std::string> f;
+    std::stringstream ss(l);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    if (drop.empty()) {
+      for (std::size_t i = 0; i < f.size(); ++i)
+        if (f[i].rfind("zeta_flex", 0) == 0) drop.push_back(i);
+      ASSERT_EQ(drop.size(), 6u);
+    }
+    std::string row;
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      if (std::find(drop.begin(), drop.end(), i) != drop.end()) continue;
+      row += (row.empty() ? "" : ",") + f[i];
+    }
+    old += row + "\n";
+  }
+  const std::string old_path = tmp_file("state_before_flex.csv");
+  write_text(old_path, old);
+  const auto o = io::read_state_csv(old_path, 3);
+  ASSERT_EQ(o.size(), 1u);
+  EXPECT_EQ(o[0].zeta_rad, e.zeta_rad);
+  EXPECT_EQ(o[0].zeta_flex_rad, core::Vec3(e.zeta_rad - e.zeta_stat_rad));
+  EXPECT_EQ(o[0].zeta_flex_sigma_rad, core::Vec3::Zero());
+  EXPECT_EQ(o[0].seq, 7u);
 }

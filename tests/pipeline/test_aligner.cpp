@@ -574,3 +574,26 @@ TEST(Aligner, TheFinalStateIsTheOneAtTheLastUpdate) {
   EXPECT_LT(std::fabs(sig_fin - grid.zeta_sigma_rad.maxCoeff()), 0.1 * (sig_now - sig_fin));
   EXPECT_EQ(fin.seq, grid.seq + 1);
 }
+
+// ζ is reported as the total and its two parts: ζ_stat + ζ_flex = ζ, each with its σ, where the
+// model has a flexure state; without one ζ_stat is ζ and ζ_flex is zero with σ 0.
+TEST(Aligner, StaticAndFlexureMountingAreReportedApart) {
+  const test::RigidScene& s = scene30();
+  for (const auto m : {StateModel::kVAtt21, StateModel::kVAtt18}) {
+    AlignerConfig c = rigid_config(s, filter::Variant::kVAtt);
+    c.model = m;
+    const RunResult r = run(s, c);
+    ASSERT_FALSE(r.est.empty());
+    for (const AlignmentEstimate& e : r.est) {
+      EXPECT_LT((e.zeta_stat_rad + e.zeta_flex_rad - e.zeta_rad).cwiseAbs().maxCoeff(), 1e-15);
+      if (m == StateModel::kVAtt18) {
+        EXPECT_EQ(e.zeta_flex_rad, Vec3::Zero());
+        EXPECT_EQ(e.zeta_flex_sigma_rad, Vec3::Zero());
+        EXPECT_EQ(e.zeta_stat_sigma_rad, e.zeta_sigma_rad);
+      } else {
+        EXPECT_GT(e.zeta_flex_sigma_rad.minCoeff(), 0.0);
+        EXPECT_LT(e.zeta_flex_sigma_rad.maxCoeff(), e.zeta_sigma_rad.maxCoeff() * (1.0 + 1e-12));
+      }
+    }
+  }
+}

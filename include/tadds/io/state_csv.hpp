@@ -39,7 +39,8 @@ class StateCsvWriter {
   std::vector<double> row_;
 };
 
-/// Streams a state file. The sensor_id is not a column: it is `sensor_id`.
+/// Streams a state file. The sensor_id is not a column: it is `sensor_id`. Files without the
+/// zeta_flex columns (written before they existed) read with ζ_flex = ζ − ζ_stat and its σ 0.
 class StateCsvReader {
  public:
   StateCsvReader(const std::string& path, std::uint32_t sensor_id);
@@ -50,6 +51,7 @@ class StateCsvReader {
   bool torn_final_line() const { return csv_.torn(); }
 
  private:
+  static constexpr std::size_t kAbsent = static_cast<std::size_t>(-1);  ///< an optional column the file lacks
   CsvReader csv_;
   std::uint32_t sensor_id_;
   std::vector<std::size_t> cols_;

@@ -49,6 +49,10 @@ struct AlignmentEstimate {
   /// equal to ζ and its 1σ in the models without a flexure state (V, 18 states).
   core::Vec3 zeta_stat_rad = core::Vec3::Zero();
   core::Vec3 zeta_stat_sigma_rad = core::Vec3::Zero();
+  /// The flexure part ζ_flex = ζ − ζ_stat and its 1σ; zero (σ 0) in the models without a flexure
+  /// state.
+  core::Vec3 zeta_flex_rad = core::Vec3::Zero();
+  core::Vec3 zeta_flex_sigma_rad = core::Vec3::Zero();
   core::Vec3 vel_err_n_mps = core::Vec3::Zero();  ///< SIMU velocity error removed so far, n
   core::Vec3 vel_err_sigma_n_mps = core::Vec3::Zero();
   core::Vec3 accel_bias_b_mps2 = core::Vec3::Zero();  ///< accelerometer bias estimate, b
