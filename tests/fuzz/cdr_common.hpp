@@ -66,8 +66,11 @@ inline void check_round_trip(const tadds::ImuSample& m) {
 inline void check_round_trip(const tadds::NavSolution& m) {
   check(serialize(dds::to_msg(dds::from_msg(m), m.source_id())) == serialize(m), "NavSolution conversion not exact");
 }
+/// (The producer is the publishing node's name, not part of the estimate: the node sets it.)
 inline void check_round_trip(const tadds::AlignmentState& m) {
-  check(serialize(dds::to_msg(dds::from_msg(m))) == serialize(m), "AlignmentState conversion not exact");
+  tadds::AlignmentState back = dds::to_msg(dds::from_msg(m));
+  back.producer(m.producer());
+  check(serialize(back) == serialize(m), "AlignmentState conversion not exact");
 }
 
 /// An input as samples: each is one length byte, then that many payload bytes (the last one may
