@@ -28,7 +28,10 @@ void add_align_config_options(CLI::App& sub, AlignOptions& o) {
         for (const auto& m : config::model_choices()) n.push_back(m.name);
         return n;
       }()));
-  sub.add_option("--denoise", o.denoise, "Wavelet denoising on/off for every station (default: the model's)");
+  sub.add_option("--denoise", o.denoise,
+                 "Wavelet denoising for every station: off, on, or auto (decided from the first seconds of data; "
+                 "docs/denoise.md). Default: the installation's filter.denoise, else the model's")
+      ->check(CLI::IsMember({"off", "on", "auto"}));
   sub.add_option("--output-rate", o.output_rate_hz, "Estimates per second of SIMU time (overrides the installation)")
       ->check(CLI::NonNegativeNumber);
   sub.add_option("--vel-rate", o.vel_rate_hz, "Velocity-matching rate [Hz] (overrides the installation)")
@@ -94,7 +97,7 @@ config::Installation installation_of(const AlignOptions& o) {
   for (config::StationSpec& s : inst.stations) {
     config::FilterSettings& f = s.filter;
     if (o.model) f.model = *o.model;
-    if (o.denoise) f.denoise = o.denoise;
+    if (o.denoise) f.denoise = config::denoise_setting_from_string(*o.denoise);
     if (o.output_rate_hz) f.output_rate_hz = *o.output_rate_hz;
     if (o.vel_rate_hz) f.vel_rate_hz = *o.vel_rate_hz;
     if (o.att_rate_hz) f.att_rate_hz = *o.att_rate_hz;

@@ -120,6 +120,25 @@ const StationSpec& Installation::station(std::uint32_t sensor_id) const {
                           stations.empty() ? std::string("none") : fmt::format("{}", fmt::join(sensor_ids(), ", "))));
 }
 
+std::string to_string(DenoiseSetting d) {
+  switch (d) {
+    case DenoiseSetting::kOff:
+      return "off";
+    case DenoiseSetting::kOn:
+      return "on";
+    case DenoiseSetting::kAuto:
+      return "auto";
+  }
+  return "?";
+}
+
+DenoiseSetting denoise_setting_from_string(const std::string& s) {
+  if (s == "off" || s == "false") return DenoiseSetting::kOff;
+  if (s == "on" || s == "true") return DenoiseSetting::kOn;
+  if (s == "auto") return DenoiseSetting::kAuto;
+  throw Error(fmt::format("denoise '{}': one of off, on, auto", s));
+}
+
 // ---- validation (SI in memory; the messages give the file's key and unit) ---------------------------
 
 namespace {
@@ -275,7 +294,13 @@ class InstallationReader {
         r_.fail(n["model"], YamlReader::join(p, "model"), e.what());
       }
     }
-    if (n["denoise"]) f.denoise = r_.get_bool(n, p, "denoise", false);
+    if (n["denoise"]) {
+      try {
+        f.denoise = denoise_setting_from_string(r_.get_string(n, p, "denoise", ""));
+      } catch (const Error& e) {
+        r_.fail(n["denoise"], YamlReader::join(p, "denoise"), e.what());
+      }
+    }
     f.vel_rate_hz = num(n, p, "vel_rate_hz", f.vel_rate_hz, 1.0, {0.0, 2000.0});
     f.att_rate_hz = num(n, p, "att_rate_hz", f.att_rate_hz, 1.0, {0.0, 2000.0});
     f.propagation_step_s = num(n, p, "propagation_step_s", f.propagation_step_s, 1.0, {0.0, 1.0});
@@ -477,7 +502,7 @@ void emit3(YAML::Emitter& e, const char* key, const Vec3& v, double scale = 1.0)
 void emit_filter(YAML::Emitter& e, const FilterSettings& f) {
   e << YAML::BeginMap;
   e << YAML::Key << "model" << YAML::Value << f.model;
-  if (f.denoise) e << YAML::Key << "denoise" << YAML::Value << *f.denoise;
+  if (f.denoise) e << YAML::Key << "denoise" << YAML::Value << to_string(*f.denoise);
   e << YAML::Key << "vel_rate_hz" << YAML::Value << f.vel_rate_hz;
   e << YAML::Key << "att_rate_hz" << YAML::Value << f.att_rate_hz;
   e << YAML::Key << "propagation_step_s" << YAML::Value << f.propagation_step_s;

@@ -179,7 +179,17 @@ pipeline::AlignerConfig aligner_config(const StationSpec& s, const MinsSpec& min
   a.sensor_id = s.sensor_id;
   a.variant = m.variant;
   a.model = m.model;
-  a.denoise = f.denoise.value_or(m.denoise) ? pipeline::DenoiseMode::kOn : pipeline::DenoiseMode::kOff;
+  switch (f.denoise.value_or(m.denoise ? DenoiseSetting::kOn : DenoiseSetting::kOff)) {
+    case DenoiseSetting::kOff:
+      a.denoise = pipeline::DenoiseMode::kOff;
+      break;
+    case DenoiseSetting::kOn:
+      a.denoise = pipeline::DenoiseMode::kOn;
+      break;
+    case DenoiseSetting::kAuto:
+      a.denoise = pipeline::DenoiseMode::kAuto;
+      break;
+  }
   a.q_ab_nominal = core::Quat(s.c_ab_nominal()).normalized();
   a.lever_arm_a_m = s.lever_arm_a_m;
   a.imu_rate_hz = s.rate_hz;

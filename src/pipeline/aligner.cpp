@@ -81,13 +81,23 @@ int state_count(StateModel m) {
   return filter::LayoutVAtt::kN;
 }
 
-bool resolve_denoise(filter::Variant v, DenoiseMode m) {
-  if (m == DenoiseMode::kAuto) return v == filter::Variant::kVAttWavelet;
-  return m == DenoiseMode::kOn;
+std::optional<bool> resolve_denoise(filter::Variant v, DenoiseMode m) {
+  switch (m) {
+    case DenoiseMode::kModel:
+      return v == filter::Variant::kVAttWavelet;
+    case DenoiseMode::kOn:
+      return true;
+    case DenoiseMode::kOff:
+      return false;
+    case DenoiseMode::kAuto:
+      break;
+  }
+  return std::nullopt;
 }
 
 void AlignerConfig::validate() const {
   filter.validate();
+  if (denoise == DenoiseMode::kAuto) denoise_auto.validate();
   check_positive(vel_update_hz, "vel_update_hz", true);
   check_positive(att_update_hz, "att_update_hz", true);
   check_positive(propagation_step_s, "propagation_step_s", true);
@@ -153,9 +163,11 @@ struct Aligner::Impl {
 
   AlignerConfig cfg;
   StateModel model;
-  bool denoise_on;
+  std::optional<bool> denoise_on;  // nullopt: kAuto, still probing
   std::unique_ptr<EngineBase> engine;
-  std::optional<denoise::StreamingDenoiser> den;
+  std::optional<denoise::StreamingDenoiser> den;  // also while probing: it checks dt_s
+  std::vector<core::ImuIncrement> probe_raw;      // kAuto: the raw samples the rule looks at
+  std::optional<denoise::AutoDecision> decision;
   std::vector<core::ImuIncrement> den_out;
   NavBuffer nav;
   std::deque<core::ImuIncrement> pending;
@@ -214,7 +226,7 @@ struct Aligner::Impl {
 
   void set_rate(double hz) {
     nominal_dt_ns = s_to_ns(1.0 / hz);
-    if (denoise_on && !den) {
+    if (denoise_on.value_or(true) && !den) {
       denoise::StreamingConfig sc = cfg.denoiser ? *cfg.denoiser : denoise::StreamingConfig::for_rate(hz);
       den.emplace(sc);
     }
@@ -374,7 +386,28 @@ struct Aligner::Impl {
     }
   }
 
+  /// DenoiseMode::kAuto: the rule on the probe, then the probe through the decided path.
+  void decide() {
+    decision = denoise::decide_denoise(probe_raw, den->config().cascade, cfg.filter.process.gyro_radps_rthz,
+                                       cfg.filter.process.accel_mps2_rthz, cfg.denoise_auto);
+    denoise_on = decision->on;
+    log(LogLevel::kInfo, "sensor " + std::to_string(cfg.sensor_id) + ": " + decision->describe());
+    if (!decision->on) den.reset();
+    std::vector<core::ImuIncrement> held;
+    held.swap(probe_raw);
+    for (const core::ImuIncrement& s : held) feed(s);
+  }
+  /// The end of a segment (restart, finish) before the probe is full decides on what there is.
+  void decide_if_probing() {
+    if (!denoise_on && den && !probe_raw.empty()) decide();
+  }
+
   void feed(const core::ImuIncrement& s) {
+    if (!denoise_on && den) {
+      probe_raw.push_back(s);
+      if (static_cast<double>(probe_raw.size()) >= cfg.denoise_auto.probe_s * den->config().cascade.fs_hz) decide();
+      return;
+    }
     if (!den) {
       pending.push_back(s);
       return;
@@ -404,6 +437,7 @@ struct Aligner::Impl {
   }
 
   void restart() {
+    decide_if_probing();
     flush_denoiser();
     process_pending(true);
     engine->initialized = false;
@@ -554,6 +588,7 @@ struct Aligner::Impl {
   }
 
   void finish() {
+    decide_if_probing();
     flush_denoiser();
     process_pending(true);
     // The final estimate is the one right after the last measurement update, unless one delivered
@@ -597,6 +632,7 @@ void Aligner::finish() {
 void Aligner::reset() {
   Impl& i = *impl_;
   if (i.den) i.den->reset();
+  i.probe_raw.clear();
   i.pending.clear();
   i.nav.clear();
   i.have_last = false;
@@ -621,6 +657,12 @@ const AlignerCounters& Aligner::counters() const {
 }
 double Aligner::denoise_delay_s() const {
   return impl_->delay_s();
+}
+std::optional<bool> Aligner::denoise_active() const {
+  return impl_->denoise_on;
+}
+const std::optional<denoise::AutoDecision>& Aligner::denoise_decision() const {
+  return impl_->decision;
 }
 StateModel Aligner::state_model() const {
   return impl_->model;

@@ -415,3 +415,19 @@ TEST(CliEvaluate, ADirectoryOfRunsTheSeriesAndThePlot) {
   EXPECT_EQ(both.rc, 1);
   EXPECT_NE(both.out.find("--runs DIR or --states/--truth, not both"), std::string::npos) << both.out;
 }
+
+TEST(CliAlign, DenoiseAutoDecidesFromTheDataAndSaysWhy) {
+  const Files& f = files();
+  const fs::path out = f.dir / "state_auto.csv";
+  const std::string base = "align --offline --mins " + f.nav.string() + " --simu " + f.imu.string() + " --out " +
+                           out.string() + " --variant vatt --scenario " + f.scenario_file.string();
+  // the default flight's wing vibrates at 20 and 25 Hz, above the cascade's edges: on
+  const Cmd c = run(base + " --denoise auto");
+  ASSERT_EQ(c.rc, 0) << c.out;
+  EXPECT_NE(c.out.find("denoise auto: power above the cascade's edges over 512 samples"), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find(": on"), std::string::npos) << c.out;
+  EXPECT_EQ(last_row(out).at("denoise_delay_s"), 2.325);
+  const Cmd bad = run(base + " --denoise maybe");
+  EXPECT_NE(bad.rc, 0);
+  EXPECT_NE(bad.out.find("--denoise"), std::string::npos) << bad.out;
+}

@@ -96,6 +96,27 @@ TEST(Installation, StationFilterOverridesTheDefaults) {
   EXPECT_EQ(a.filter.att_rate_hz, 20.0);  // the default section itself is unchanged
 }
 
+TEST(Installation, DenoiseIsOffOnOrAutoPerStation) {
+  const Installation a =
+      parse_installation(std::string("filter: {model: vatt, denoise: auto}\n") +
+                             with("structure: {model: rigid}", "structure: {model: rigid}\n    filter: {denoise: off}"),
+                         "t.yaml");
+  EXPECT_EQ(a.filter.denoise, DenoiseSetting::kAuto);
+  EXPECT_EQ(a.stations[0].filter.denoise, DenoiseSetting::kOff);
+  // written back as the words, read again the same
+  const std::string y = installation_to_yaml(a);
+  EXPECT_NE(y.find("denoise: off"), std::string::npos) << y;
+  EXPECT_EQ(parse_installation(y, "t.yaml").stations[0].filter.denoise, DenoiseSetting::kOff);
+  // YAML's booleans are read as the words they stand for
+  EXPECT_EQ(parse_installation(
+                with("structure: {model: rigid}", "structure: {model: rigid}\n    filter: {denoise: true}"), "t.yaml")
+                .stations[0]
+                .filter.denoise,
+            DenoiseSetting::kOn);
+  EXPECT_EQ(error_of(with("{model: rigid}", "{model: rigid}\n    filter: {denoise: maybe}")),
+            "test.yaml:11:23: stations[0].filter.denoise: denoise 'maybe': one of off, on, auto");
+}
+
 TEST(Installation, BadInputNamesFileLineAndKey) {
   EXPECT_EQ(error_of(kMinimal), "");
   EXPECT_EQ(error_of(with("rate_hz: 100", "rate_hz: 100\n    colour: red")),

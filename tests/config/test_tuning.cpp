@@ -155,7 +155,14 @@ TEST(Tuning, AlignerConfigCarriesTheStationAndItsFilterSettings) {
   EXPECT_EQ(a.sensor_id, 7u);
   EXPECT_EQ(a.imu_rate_hz, 200.0);
   EXPECT_EQ(a.variant, filter::Variant::kVAttWavelet);
-  EXPECT_EQ(a.denoise, pipeline::DenoiseMode::kOn);
+  EXPECT_EQ(a.denoise, pipeline::DenoiseMode::kOn);  // the model's own choice
+  for (auto [setting, mode] : {std::pair{DenoiseSetting::kOff, pipeline::DenoiseMode::kOff},
+                               std::pair{DenoiseSetting::kOn, pipeline::DenoiseMode::kOn},
+                               std::pair{DenoiseSetting::kAuto, pipeline::DenoiseMode::kAuto}}) {
+    Installation i2 = inst;
+    i2.stations[0].filter.denoise = setting;
+    EXPECT_EQ(aligner_config(i2, 7).denoise, mode) << to_string(setting);
+  }
   EXPECT_EQ(a.vel_update_hz, 2.0);
   EXPECT_EQ(a.mins_wait_s, 3.0);
   EXPECT_EQ(a.lever_arm_a_m, st.lever_arm_a_m);

@@ -28,3 +28,4 @@ tadds_add_test(NAME test_denoise_simu_bands SOURCES test_simu_bands.cpp LIBS tad
 tadds_add_test(NAME test_denoise_alloc SOURCES test_alloc.cpp LIBS tadds_core LABELS denoise)
 tadds_add_test(NAME test_denoise_cli SOURCES test_cli.cpp LIBS tadds_core LABELS denoise-cli)
 add_dependencies(test_denoise_cli tadds)
+tadds_add_test(NAME test_denoise_auto_rule SOURCES test_auto_rule.cpp LIBS tadds_core LABELS denoise)

@@ -67,11 +67,18 @@ struct VibrationSpec {
   std::vector<VibrationMode> linear;
 };
 
+/// Wavelet denoising of a station's SIMU data: off, on, or auto (the data decides at the start:
+/// denoise/auto_rule.hpp). Written `off | on | auto` in files and on the command line.
+enum class DenoiseSetting { kOff, kOn, kAuto };
+std::string to_string(DenoiseSetting d);
+/// "off" / "on" / "auto" (also "false" / "true"); throws tadds::Error naming the accepted words.
+DenoiseSetting denoise_setting_from_string(const std::string& s);
+
 /// The filter of a station. The model names are those of config::model_choices() (tuning.hpp):
 /// v, vatt, vatt-rw, vatt18, vatt24, vatt30, vatt-wavelet.
 struct FilterSettings {
   std::string model = "vatt30";                ///< the most accurate consistent model (docs/results.md)
-  std::optional<bool> denoise;                 ///< wavelet denoising of the SIMU data; nullopt: the model's own choice
+  std::optional<DenoiseSetting> denoise;       ///< wavelet denoising of the SIMU data; nullopt: the model's own choice
   double vel_rate_hz = 5.0;                    ///< velocity-matching rate (0: off)
   double att_rate_hz = 20.0;                   ///< attitude-matching rate (0: off; V has none)
   double propagation_step_s = 0.02;            ///< covariance propagation step (0: every SIMU sample)

@@ -45,6 +45,7 @@
 #include "tadds/core/mechanization.hpp"
 #include "tadds/core/types.hpp"
 #include "tadds/core/units.hpp"
+#include "tadds/denoise/auto_rule.hpp"
 #include "tadds/denoise/streaming.hpp"
 #include "tadds/filter/config.hpp"
 #include "tadds/filter/layout.hpp"
@@ -57,14 +58,18 @@ namespace tadds::pipeline {
 /// for V&ATT with the wing model's flexure: second-order angular flexure (kVAtt24,
 /// filter::LayoutVAtt24), and also the lever arm's linear flexure (kVAtt30, filter::LayoutVAtt30).
 enum class StateModel { kAuto, kV15, kVAtt21, kVAtt18, kVAtt24, kVAtt30 };
-/// Whether the SIMU data is denoised. kAuto: on for V&ATT+wavelet only.
-enum class DenoiseMode { kAuto, kOn, kOff };
+/// Whether the SIMU data is denoised. kModel: the variant's own choice (on for V&ATT+wavelet only);
+/// kAuto: decided from the first AlignerConfig::denoise_auto.probe_s of raw data by
+/// denoise::decide_denoise (the power above the cascade's edges against the sensor's white noise);
+/// the filter starts on the decided stream once the probe is full.
+enum class DenoiseMode { kModel, kOn, kOff, kAuto };
 
 struct AlignerConfig {
   std::uint32_t sensor_id = 0;
   filter::Variant variant = filter::Variant::kVAtt;
   StateModel model = StateModel::kAuto;
-  DenoiseMode denoise = DenoiseMode::kAuto;
+  DenoiseMode denoise = DenoiseMode::kModel;
+  denoise::AutoRuleConfig denoise_auto;  ///< the rule of DenoiseMode::kAuto
   /// Streaming denoiser; nullopt: denoise::StreamingConfig::for_rate(SIMU rate).
   std::optional<denoise::StreamingConfig> denoiser;
 
@@ -184,6 +189,10 @@ class Aligner {
   const AlignerCounters& counters() const;
   /// Output delay of the denoiser [s] (0 if off; known once the SIMU rate is).
   double denoise_delay_s() const;
+  /// Whether the SIMU data is denoised; nullopt while DenoiseMode::kAuto has not decided.
+  std::optional<bool> denoise_active() const;
+  /// DenoiseMode::kAuto: the rule's last decision (nullopt before it, and for the other modes).
+  const std::optional<denoise::AutoDecision>& denoise_decision() const;
   /// The state model actually run.
   StateModel state_model() const;
   const AlignerConfig& config() const;
@@ -201,7 +210,8 @@ void run_offline(Aligner& a, const std::vector<core::NavSample>& nav, const std:
 
 /// Resolves kAuto for a variant.
 StateModel resolve_state_model(filter::Variant v, StateModel m);
-bool resolve_denoise(filter::Variant v, DenoiseMode m);
+/// nullopt for DenoiseMode::kAuto: the data decides.
+std::optional<bool> resolve_denoise(filter::Variant v, DenoiseMode m);
 /// The number of states of a (resolved) state model.
 int state_count(StateModel m);
 
