@@ -62,7 +62,7 @@ std::vector<std::string> split(const std::string& s) {
 }
 
 std::vector<double> table_times(const MonteCarloResult& r) {
-  std::vector<double> t = {10.0, 20.0, 30.0, 60.0};
+  std::vector<double> t = {10.0, 20.0, 30.0, 60.0, 90.0};  // the paper's instants, then the end
   const double end = r.runs[0][0].t_s.back();
   std::vector<double> out;
   for (double x : t) {
@@ -327,7 +327,9 @@ void register_montecarlo(CLI::App& app, Context& ctx) {
   sub->add_option("--variants", o->variants,
                   "Comma-separated filter models: v, vatt, vatt-wavelet (the paper's); also vatt-rw (the paper's "
                   "random-walk flexure), vatt18 (the 18-state model on raw data), vatt24 (V&ATT with the "
-                  "second-order angular flexure) and vatt30 (vatt24 plus the lever arm's linear flexure as states)")
+                  "second-order angular flexure) and vatt30 (vatt24 plus the lever arm's linear flexure as states); "
+                  "MODEL+denoise=off|on|auto sets the wavelet denoising apart from the model (as filter.denoise in "
+                  "an installation, --denoise in align)")
       ->capture_default_str();
   sub->add_option("--vel-rate", o->vel_rate_hz,
                   "Velocity-matching rate [Hz] (the study runs at the paper's rates, whatever the installation's "

@@ -22,7 +22,7 @@ using core::Vec3;
 
 config::StationSpec station_of(const MonteCarloConfig& cfg, const VariantSpec& v) {
   config::StationSpec st = cfg.scenario.installation.station(cfg.scenario.simu[cfg.station].sensor_id);
-  st.filter.model = v.name;
+  st.filter.model = v.model;
   if (v.denoise) st.filter.denoise = v.denoise;
   if (cfg.settings) cfg.settings(st.filter);
   return st;
@@ -46,7 +46,7 @@ config::StationPrior previous_flight_prior(const MonteCarloConfig& cfg, const Va
   const config::StationSpec st = station_of(cfg, v);
   pipeline::Aligner a(config::aligner_config(st, cfg.scenario.installation.mins));
   pipeline::run_offline(a, scratch.mins, scratch.simu[cfg.station].imu);
-  const config::StationCalibration cal = config::calibration_of(a.estimate(), st, v.name, 0.0);
+  const config::StationCalibration cal = config::calibration_of(a.estimate(), st, v.model, 0.0);
   return config::warm_start_prior(cal, st, cfg.warm_start_inflation);
 }
 
@@ -118,9 +118,22 @@ void paper_rates(config::FilterSettings& f) {
 }
 
 VariantSpec variant_spec(const std::string& name) {
-  config::model_choice(name);  // throws listing the names
   VariantSpec v;
   v.name = name;
+  const std::size_t slash = name.find('+');
+  v.model = name.substr(0, slash);
+  config::model_choice(v.model);  // throws listing the names
+  if (slash != std::string::npos) {
+    const std::string opt = name.substr(slash + 1);
+    const std::string key = "denoise=";
+    if (opt.rfind(key, 0) != 0)
+      throw Error("variant '" + name + "': after the model only +denoise=off|on|auto is accepted");
+    try {
+      v.denoise = config::denoise_setting_from_string(opt.substr(key.size()));
+    } catch (const Error& e) {
+      throw Error("variant '" + name + "': " + e.what());
+    }
+  }
   return v;
 }
 

@@ -267,4 +267,13 @@ TEST(MonteCarlo, BadConfigurationIsAnError) {
   c.station = 2;
   EXPECT_THROW(run_monte_carlo(c), Error);
   EXPECT_THROW(variant_spec("vat"), Error);
+  // MODEL+denoise=off|on|auto: the model and the denoising apart, the whole name the label
+  const VariantSpec v = variant_spec("vatt+denoise=auto");
+  EXPECT_EQ(v.model, "vatt");
+  EXPECT_EQ(v.name, "vatt+denoise=auto");
+  EXPECT_EQ(v.denoise, config::DenoiseSetting::kAuto);
+  EXPECT_FALSE(variant_spec("vatt-wavelet").denoise);
+  EXPECT_THROW(variant_spec("vatt+denoise=maybe"), Error);
+  EXPECT_THROW(variant_spec("vatt+fast"), Error);
+  EXPECT_THROW(variant_spec("vat+denoise=on"), Error);
 }

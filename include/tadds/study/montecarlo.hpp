@@ -32,10 +32,13 @@ namespace tadds::study {
 /// One filter of the study: a model of config::model_choices() (v, vatt, vatt-rw, vatt18, vatt24,
 /// vatt30, vatt-wavelet), tuned from the scenario's installation (never from its truth).
 struct VariantSpec {
-  std::string name;             ///< the model name; label in tables, files and plots
-  std::optional<bool> denoise;  ///< wavelet denoising on/off (default: the model's own choice)
+  std::string name;                               ///< label in tables, files and plots: MODEL or MODEL+denoise=SETTING
+  std::string model;                              ///< the filter model (config::model_choices())
+  std::optional<config::DenoiseSetting> denoise;  ///< wavelet denoising (default: the model's own choice)
 };
-/// Throws tadds::Error listing the model names for an unknown one.
+/// "MODEL" or "MODEL+denoise=off|on|auto" (the installation's filter.model and filter.denoise, the
+/// options --variant and --denoise of `tadds align`). Throws tadds::Error listing the model names
+/// for an unknown one, or naming the bad setting.
 VariantSpec variant_spec(const std::string& name);
 
 /// The paper's matching rates: velocity at 1 Hz, attitude at 20 Hz, propagation every SIMU sample.
