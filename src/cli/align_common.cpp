@@ -32,6 +32,10 @@ void add_align_config_options(CLI::App& sub, AlignOptions& o) {
                  "Wavelet denoising for every station: off, on, or auto (decided from the first seconds of data; "
                  "docs/denoise.md). Default: the installation's filter.denoise, else the model's")
       ->check(CLI::IsMember({"off", "on", "auto"}));
+  sub.add_option("--match-noise", o.match_noise,
+                 "R of the velocity and attitude matches for every station: installation (its vibration modes) or "
+                 "measured (the vibration the data shows, where it exceeds them; docs/filter.md)")
+      ->check(CLI::IsMember({"installation", "measured"}));
   sub.add_option("--output-rate", o.output_rate_hz, "Estimates per second of SIMU time (overrides the installation)")
       ->check(CLI::NonNegativeNumber);
   sub.add_option("--vel-rate", o.vel_rate_hz, "Velocity-matching rate [Hz] (overrides the installation)")
@@ -98,6 +102,7 @@ config::Installation installation_of(const AlignOptions& o) {
     config::FilterSettings& f = s.filter;
     if (o.model) f.model = *o.model;
     if (o.denoise) f.denoise = config::denoise_setting_from_string(*o.denoise);
+    if (o.match_noise) f.match_noise_measured = *o.match_noise == "measured";
     if (o.output_rate_hz) f.output_rate_hz = *o.output_rate_hz;
     if (o.vel_rate_hz) f.vel_rate_hz = *o.vel_rate_hz;
     if (o.att_rate_hz) f.att_rate_hz = *o.att_rate_hz;

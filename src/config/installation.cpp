@@ -240,19 +240,13 @@ namespace detail {
 
 namespace {
 
-const std::vector<std::string> kFilterKeys = {"model",
-                                              "denoise",
-                                              "vel_rate_hz",
-                                              "att_rate_hz",
-                                              "propagation_step_s",
-                                              "output_rate_hz",
-                                              "vel_gate_nis",
-                                              "att_gate_nis",
-                                              "max_consecutive_rejects",
-                                              "mins_wait_s",
-                                              "imu_max_fill_s",
-                                              "mins_max_gap_s",
-                                              "convergence_arcmin",
+const std::vector<std::string> kFilterKeys = {"model",          "denoise",
+                                              "match_noise",    "vel_rate_hz",
+                                              "att_rate_hz",    "propagation_step_s",
+                                              "output_rate_hz", "vel_gate_nis",
+                                              "att_gate_nis",   "max_consecutive_rejects",
+                                              "mins_wait_s",    "imu_max_fill_s",
+                                              "mins_max_gap_s", "convergence_arcmin",
                                               "health_hold_s"};
 
 class InstallationReader {
@@ -293,6 +287,13 @@ class InstallationReader {
       } catch (const Error& e) {
         r_.fail(n["model"], YamlReader::join(p, "model"), e.what());
       }
+    }
+    if (n["match_noise"]) {
+      const std::string m = r_.get_string(n, p, "match_noise", "");
+      if (m != "installation" && m != "measured")
+        r_.fail(n["match_noise"], YamlReader::join(p, "match_noise"),
+                fmt::format("match_noise '{}': one of installation, measured", m));
+      f.match_noise_measured = m == "measured";
     }
     if (n["denoise"]) {
       try {
@@ -503,6 +504,7 @@ void emit_filter(YAML::Emitter& e, const FilterSettings& f) {
   e << YAML::BeginMap;
   e << YAML::Key << "model" << YAML::Value << f.model;
   if (f.denoise) e << YAML::Key << "denoise" << YAML::Value << to_string(*f.denoise);
+  if (f.match_noise_measured) e << YAML::Key << "match_noise" << YAML::Value << "measured";
   e << YAML::Key << "vel_rate_hz" << YAML::Value << f.vel_rate_hz;
   e << YAML::Key << "att_rate_hz" << YAML::Value << f.att_rate_hz;
   e << YAML::Key << "propagation_step_s" << YAML::Value << f.propagation_step_s;

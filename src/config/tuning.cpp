@@ -30,10 +30,9 @@ Vec3 linear_flexure_rate_variance(const FlexureSpec& f) {
   return v;
 }
 
-/// Variance of ṙ of the linear flexure (unless the model carries it as states) plus the linear
-/// vibration modes, per axis.
-Vec3 lever_rate_variance(const StationSpec& s, bool flexure_in_states) {
-  Vec3 v = flexure_in_states ? Vec3::Zero() : linear_flexure_rate_variance(s.flexure);
+/// Variance of ṙ of the linear vibration modes alone, per axis.
+Vec3 linear_vibration_rate_variance(const StationSpec& s) {
+  Vec3 v = Vec3::Zero();
   for (int ax = 0; ax < 3; ++ax) {
     for (const auto& m : s.vibration.linear) {
       if (m.sigma[ax] > 0.0)
@@ -41,6 +40,13 @@ Vec3 lever_rate_variance(const StationSpec& s, bool flexure_in_states) {
     }
   }
   return v;
+}
+
+/// Variance of ṙ of the linear flexure (unless the model carries it as states) plus the linear
+/// vibration modes, per axis.
+Vec3 lever_rate_variance(const StationSpec& s, bool flexure_in_states) {
+  const Vec3 v = flexure_in_states ? Vec3::Zero() : linear_flexure_rate_variance(s.flexure);
+  return v + linear_vibration_rate_variance(s);
 }
 
 Vec3 angular_vibration_variance(const StationSpec& s) {
@@ -203,6 +209,9 @@ pipeline::AlignerConfig aligner_config(const StationSpec& s, const MinsSpec& min
   a.convergence_sigma_rad = f.convergence_sigma_rad;
   a.health_hold_s = f.health_hold_s;
   a.filter = filter_config(s, mins, m.model, m.flex, f.att_rate_hz > 0.0 ? f.att_rate_hz : 20.0);
+  a.match_noise_from_data = f.match_noise_measured;
+  a.declared_att_vibration_var_b_rad2 = angular_vibration_variance(s);
+  a.declared_vel_vibration_var_a_mps2 = linear_vibration_rate_variance(s);
   a.filter.vel_gate_nis = f.vel_gate_nis;
   a.filter.att_gate_nis = f.att_gate_nis;
   a.filter.max_consecutive_rejects = f.max_consecutive_rejects;

@@ -16,6 +16,7 @@
 #include "tadds/filter/measurements.hpp"
 #include "tadds/filter/process_model.hpp"
 #include "tadds/pipeline/nav_buffer.hpp"
+#include "tadds/pipeline/vibration_meter.hpp"
 
 namespace tadds::pipeline {
 
@@ -168,6 +169,7 @@ struct Aligner::Impl {
   std::optional<denoise::StreamingDenoiser> den;  // also while probing: it checks dt_s
   std::vector<core::ImuIncrement> probe_raw;      // kAuto: the raw samples the rule looks at
   std::optional<denoise::AutoDecision> decision;
+  std::optional<VibrationMeter> vib;  // match_noise_from_data
   std::vector<core::ImuIncrement> den_out;
   NavBuffer nav;
   std::deque<core::ImuIncrement> pending;
@@ -226,6 +228,11 @@ struct Aligner::Impl {
 
   void set_rate(double hz) {
     nominal_dt_ns = s_to_ns(1.0 / hz);
+    if (cfg.match_noise_from_data && !vib) {
+      VibrationMeter::Config vc;
+      vc.fs_hz = hz;
+      vib.emplace(vc);
+    }
     if (denoise_on.value_or(true) && !den) {
       denoise::StreamingConfig sc = cfg.denoiser ? *cfg.denoiser : denoise::StreamingConfig::for_rate(hz);
       den.emplace(sc);
@@ -480,6 +487,16 @@ struct Aligner::Impl {
                                " s (" + variant_name(cfg.variant) + ", " + std::to_string(state_count(model)) +
                                " states" + (cfg.q_ab_initial ? ", from an earlier estimate" : "") + ")");
     } else {
+      if (vib) {
+        vib->push(s);
+        if (vib->ready()) {
+          // what the data shows beyond the installation's vibration, already in R
+          const Vec3 vel_declared_b =  // diag(C_ab diag(v) C_abᵀ)
+              cfg.q_ab_nominal.toRotationMatrix().cwiseAbs2() * cfg.declared_vel_vibration_var_a_mps2;
+          engine->set_extra_match_noise((vib->angle_var_rad2() - cfg.declared_att_vibration_var_b_rad2).cwiseMax(0.0),
+                                        (vib->vel_var_mps2() - vel_declared_b).cwiseMax(0.0));
+        }
+      }
       const StepEvents ev = engine->step(s, m);
       ++imu_samples;
       if (ev.gated) mark(kHealthInnovationGated);
@@ -632,6 +649,7 @@ void Aligner::finish() {
 void Aligner::reset() {
   Impl& i = *impl_;
   if (i.den) i.den->reset();
+  if (i.vib) i.vib->reset();
   i.probe_raw.clear();
   i.pending.clear();
   i.nav.clear();

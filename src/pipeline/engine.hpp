@@ -75,6 +75,9 @@ class EngineBase {
   /// Per gap length k = 1..kBridgeSpans, the variance per axis of the rate [rad²/s²] and
   /// specific force [m²/s⁴] errors of a bridged gap, summed over its k increments (pipeline:
   /// track_interpolation_error).
+  /// Extra variance of the attitude match (SIMU axes, rad²) and of the velocity match (SIMU axes,
+  /// m²/s²) on top of the configured R (Aligner: VibrationMeter).
+  virtual void set_extra_match_noise(const Vec3& att_var_b_rad2, const Vec3& vel_var_b_mps2) = 0;
   void set_bridge_noise(const BridgeNoise& var_w, const BridgeNoise& var_a) {
     bridge_var_w_ = var_w;
     bridge_var_a_ = var_a;
@@ -104,10 +107,16 @@ class Engine final : public EngineBase {
         vel_period_(period_ns(cfg.vel_update_hz)),
         att_period_(filter::kHasZeta<L> ? period_ns(cfg.att_update_hz) : 0),
         qc_const_(Model::noise_cov_constant(cfg.filter.process)) {
-    R_v_a_ = cfg.filter.vel_meas_sigma_a_mps.cwiseAbs2().asDiagonal();
-    R_att_b_ = cfg.filter.att_meas_sigma_b_rad.cwiseAbs2().asDiagonal();
+    R_v_a_ = R_v_a_cfg_ = cfg.filter.vel_meas_sigma_a_mps.cwiseAbs2().asDiagonal();
+    R_att_b_ = R_att_b_cfg_ = cfg.filter.att_meas_sigma_b_rad.cwiseAbs2().asDiagonal();
     vel_gate_ = {cfg.filter.vel_gate_nis, cfg.filter.max_consecutive_rejects};
     att_gate_ = {cfg.filter.att_gate_nis, cfg.filter.max_consecutive_rejects};
+  }
+
+  void set_extra_match_noise(const Vec3& att_var_b_rad2, const Vec3& vel_var_b_mps2) override {
+    R_att_b_ = R_att_b_cfg_ + Mat3(att_var_b_rad2.asDiagonal());
+    // v_a = C_ba v_b, C_ba = C_abᵀ
+    R_v_a_ = R_v_a_cfg_ + C_ab_nom_.transpose() * vel_var_b_mps2.asDiagonal() * C_ab_nom_;
   }
 
   void init(const core::ImuIncrement& s, const core::NavSample& m) override {
@@ -385,7 +394,8 @@ class Engine final : public EngineBase {
   const Vec3 lever_arm_lin_a_m_;  // lever arm the velocity match uses (nominal, or the prior's)
   const Vec3 zeta_offset_b_rad_;  // ζ of C_ab_nom_ against C_ab_ref_
   const TimeNs vel_period_, att_period_;
-  Mat3 R_v_a_, R_att_b_;  // measurement noise in the MINS / SIMU axes
+  Mat3 R_v_a_, R_att_b_;          // measurement noise in the MINS / SIMU axes
+  Mat3 R_v_a_cfg_, R_att_b_cfg_;  // as configured (set_extra_match_noise adds to these)
   filter::GateConfig vel_gate_, att_gate_;
 
   core::NavState nav_;

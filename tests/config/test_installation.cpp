@@ -5,6 +5,7 @@
 #include <string>
 
 #include "tadds/config/installation.hpp"
+#include "tadds/config/tuning.hpp"
 #include "tadds/core/error.hpp"
 #include "tadds/core/units.hpp"
 
@@ -115,6 +116,17 @@ TEST(Installation, DenoiseIsOffOnOrAutoPerStation) {
             DenoiseSetting::kOn);
   EXPECT_EQ(error_of(with("{model: rigid}", "{model: rigid}\n    filter: {denoise: maybe}")),
             "test.yaml:11:23: stations[0].filter.denoise: denoise 'maybe': one of off, on, auto");
+}
+
+TEST(Installation, MatchNoiseIsInstallationOrMeasured) {
+  EXPECT_FALSE(parse_installation(kMinimal, "t.yaml").stations[0].filter.match_noise_measured);
+  const Installation a = parse_installation(
+      with("structure: {model: rigid}", "structure: {model: rigid}\n    filter: {match_noise: measured}"), "t.yaml");
+  EXPECT_TRUE(a.stations[0].filter.match_noise_measured);
+  EXPECT_TRUE(parse_installation(installation_to_yaml(a), "t.yaml").stations[0].filter.match_noise_measured);
+  EXPECT_TRUE(config::aligner_config(a, 3).match_noise_from_data);
+  EXPECT_EQ(error_of(with("{model: rigid}", "{model: rigid}\n    filter: {match_noise: guessed}")),
+            "test.yaml:11:27: stations[0].filter.match_noise: match_noise 'guessed': one of installation, measured");
 }
 
 TEST(Installation, BadInputNamesFileLineAndKey) {

@@ -77,14 +77,15 @@ DenoiseSetting denoise_setting_from_string(const std::string& s);
 /// The filter of a station. The model names are those of config::model_choices() (tuning.hpp):
 /// v, vatt, vatt-rw, vatt18, vatt24, vatt30, vatt-wavelet.
 struct FilterSettings {
-  std::string model = "vatt30";                ///< the most accurate consistent model (docs/results.md)
-  std::optional<DenoiseSetting> denoise;       ///< wavelet denoising of the SIMU data; nullopt: the model's own choice
-  double vel_rate_hz = 5.0;                    ///< velocity-matching rate (0: off)
-  double att_rate_hz = 20.0;                   ///< attitude-matching rate (0: off; V has none)
-  double propagation_step_s = 0.02;            ///< covariance propagation step (0: every SIMU sample)
-  double output_rate_hz = 10.0;                ///< estimates per second of SIMU time (0: on health changes only)
-  double vel_gate_nis = 21.107516;             ///< χ²(3) gate on the velocity NIS (1 − 1e-4)
-  double att_gate_nis = 21.107516;             ///< χ²(3) gate on the attitude NIS
+  std::string model = "vatt30";           ///< the most accurate consistent model (docs/results.md)
+  std::optional<DenoiseSetting> denoise;  ///< wavelet denoising of the SIMU data; nullopt: the model's own choice
+  bool match_noise_measured = false;  ///< `match_noise: measured`: R follows the data's vibration (else `installation`)
+  double vel_rate_hz = 5.0;           ///< velocity-matching rate (0: off)
+  double att_rate_hz = 20.0;          ///< attitude-matching rate (0: off; V has none)
+  double propagation_step_s = 0.02;   ///< covariance propagation step (0: every SIMU sample)
+  double output_rate_hz = 10.0;       ///< estimates per second of SIMU time (0: on health changes only)
+  double vel_gate_nis = 21.107516;    ///< χ²(3) gate on the velocity NIS (1 − 1e-4)
+  double att_gate_nis = 21.107516;    ///< χ²(3) gate on the attitude NIS
   std::uint32_t max_consecutive_rejects = 10;  ///< then an update is forced through the gate
   double mins_wait_s = 1.0;      ///< SIMU data waits this long [s of SIMU time] for MINS data, then coasts
   double imu_max_fill_s = 0.25;  ///< SIMU gaps up to this are bridged; longer ones restart

@@ -1,0 +1,59 @@
+#pragma once
+// What the SIMU's data says its vibration does to the matches: the variance of the angle and of
+// the velocity that the increments carry above a corner frequency f_c (3 Hz), per SIMU axis.
+//
+// The attitude match compares the SIMU's mechanised attitude with the MINS's through the mounting,
+// and the velocity match its velocity with the MINS's through the lever arm; whatever the SIMU
+// data carries above the flexure and the manoeuvre (vibration it really makes, or a disturbance of
+// its outputs: either way the mechanisation integrates it and the MINS does not see it) is noise
+// in those samples. Its variance is measured here on the stream the filter integrates (after the
+// denoiser, if on): the cumulative angle Σ dθ and velocity Σ dv per axis through two
+// second-order Butterworth high-pass sections at f_c (fourth order: constants, ramps, parabolas
+// and cubics are removed — gravity, a steady turn, a roll-in), then an exponential mean of the
+// square with memory_s, from settle_s on. Each bilinear section
+//   H(z) = n (1 − z⁻¹)² / (1 + a1 z⁻¹ + a2 z⁻²), K = tan(π f_c/fs), n = 1/(1 + √2 K + K²),
+//   a1 = 2 (K² − 1) n, a2 = (1 − √2 K + K²) n
+// has b0 + b1 + b2 = 0, so the running sums can be re-based at any time without a transient.
+// The pair passes 89 % of the power at 2 f_c, 50 % at 1.25 f_c.
+
+#include <cstdint>
+
+#include "tadds/core/types.hpp"
+
+namespace tadds::pipeline {
+
+class VibrationMeter {
+ public:
+  struct Config {
+    double fs_hz = 200.0;
+    double corner_hz = 2.0;  ///< above the flexure (τ ≈ 0.5 s) and the manoeuvre
+    double memory_s = 5.0;   ///< of the exponential mean
+    double settle_s = 1.0;   ///< not ready before (the high-pass's start-up)
+  };
+  explicit VibrationMeter(const Config& c);
+  void push(const core::ImuIncrement& s);
+  void reset();
+  bool ready() const { return n_mean_ > 0; }
+  /// Variance of the angle above f_c [rad²] and of the velocity [m²/s²], per SIMU axis.
+  const core::Vec3& angle_var_rad2() const { return var_angle_; }
+  const core::Vec3& vel_var_mps2() const { return var_vel_; }
+
+ private:
+  struct Section {
+    double x1 = 0.0, x2 = 0.0, y1 = 0.0, y2 = 0.0;
+  };
+  struct Channel {
+    double sum = 0.0;  // Σ increments, re-based
+    Section hp1, hp2;
+  };
+  double section(Section& f, double x) const;
+  double step(Channel& c, double increment) const;
+
+  Config cfg_;
+  double dt_ = 0.0, n0_ = 0.0, a1_ = 0.0, a2_ = 0.0;
+  Channel ch_[6];
+  core::Vec3 var_angle_ = core::Vec3::Zero(), var_vel_ = core::Vec3::Zero();
+  std::uint64_t n_ = 0, n_mean_ = 0;
+};
+
+}  // namespace tadds::pipeline

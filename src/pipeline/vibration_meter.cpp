@@ -1,0 +1,66 @@
+#include "tadds/pipeline/vibration_meter.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "tadds/core/error.hpp"
+#include "tadds/core/units.hpp"
+
+namespace tadds::pipeline {
+
+VibrationMeter::VibrationMeter(const Config& c) : cfg_(c) {
+  if (!(c.fs_hz > 0.0) || !(c.corner_hz > 0.0 && c.corner_hz < 0.5 * c.fs_hz) || !(c.memory_s > 0.0) ||
+      !(c.settle_s >= 0.0))
+    throw Error("vibration meter: need fs_hz > 0, 0 < corner_hz < fs/2, memory_s > 0, settle_s >= 0 (got " +
+                std::to_string(c.fs_hz) + ", " + std::to_string(c.corner_hz) + ", " + std::to_string(c.memory_s) +
+                ", " + std::to_string(c.settle_s) + ")");
+  dt_ = 1.0 / c.fs_hz;
+  const double k = std::tan(units::kPi * c.corner_hz / c.fs_hz);
+  n0_ = 1.0 / (1.0 + std::sqrt(2.0) * k + k * k);
+  a1_ = 2.0 * (k * k - 1.0) * n0_;
+  a2_ = (1.0 - std::sqrt(2.0) * k + k * k) * n0_;
+}
+
+double VibrationMeter::section(Section& f, double x) const {
+  const double y = n0_ * (x - 2.0 * f.x1 + f.x2) - a1_ * f.y1 - a2_ * f.y2;
+  f.x2 = f.x1;
+  f.x1 = x;
+  f.y2 = f.y1;
+  f.y1 = y;
+  return y;
+}
+
+double VibrationMeter::step(Channel& c, double increment) const {
+  c.sum += increment;
+  const double y = section(c.hp2, section(c.hp1, c.sum));
+  if (std::abs(c.sum) > 1e3) {  // re-base: b0 + b1 + b2 = 0, a constant does not reach y
+    c.hp1.x1 -= c.sum;
+    c.hp1.x2 -= c.sum;
+    c.sum = 0.0;
+  }
+  return y;
+}
+
+void VibrationMeter::push(const core::ImuIncrement& s) {
+  ++n_;
+  const bool settled = static_cast<double>(n_) * dt_ > cfg_.settle_s;
+  if (settled) ++n_mean_;
+  // the mean of the samples since settling until the memory is full, then exponential
+  const double alpha = settled ? std::max(1.0 / static_cast<double>(n_mean_), dt_ / cfg_.memory_s) : 0.0;
+  for (int a = 0; a < 3; ++a) {
+    const double ya = step(ch_[a], s.dtheta_b_rad[a]);
+    const double yv = step(ch_[3 + a], s.dv_b_mps[a]);
+    var_angle_[a] += alpha * (ya * ya - var_angle_[a]);
+    var_vel_[a] += alpha * (yv * yv - var_vel_[a]);
+  }
+}
+
+void VibrationMeter::reset() {
+  for (Channel& c : ch_) c = Channel{};
+  var_angle_.setZero();
+  var_vel_.setZero();
+  n_ = n_mean_ = 0;
+}
+
+}  // namespace tadds::pipeline

@@ -1,0 +1,89 @@
+// VibrationMeter: the variance of angle and velocity above its corner, from the increments: a
+// tone's A²/2 through the high-pass's gain, nothing of gravity, a steady turn or a roll-in, little
+// of a slow (flexure-like) oscillation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tadds/core/error.hpp"
+#include "tadds/core/units.hpp"
+#include "tadds/pipeline/vibration_meter.hpp"
+
+using namespace tadds;
+using namespace tadds::pipeline;
+using core::Vec3;
+
+namespace {
+
+constexpr double kFs = 200.0;
+
+/// Power gain of the meter's two high-pass sections at f (corner fc).
+double gain(double f, double fc) {
+  const double r4 = std::pow(f / fc, 4.0);
+  return (r4 / (1.0 + r4)) * (r4 / (1.0 + r4));
+}
+
+struct Signal {
+  double angle_amp_rad = 0.0, angle_f_hz = 0.0;  // on x: θ(t) = A sin(2π f t)
+  double vel_amp_mps = 0.0, vel_f_hz = 0.0;      // on y: v(t) = B sin(2π f t)
+  double turn_radps = 0.0;                       // on z, reached by a 3 s roll-in (a cubic, then a ramp)
+};
+
+VibrationMeter run(const Signal& s, double seconds) {
+  VibrationMeter m({});
+  const double dt = 1.0 / kFs;
+  const auto angle = [&](double t) {
+    const double ramp = t < 3.0 ? s.turn_radps * t * t * t / 27.0 * (3.0 - 0.5 * t) : s.turn_radps * (t - 1.5);
+    return Vec3(s.angle_amp_rad * std::sin(2.0 * units::kPi * s.angle_f_hz * t), 0.0, ramp);
+  };
+  const auto vel = [&](double t) {
+    return Vec3(0.0, s.vel_amp_mps * std::sin(2.0 * units::kPi * s.vel_f_hz * t), -9.80665 * t);
+  };
+  for (int k = 0; k < static_cast<int>(seconds * kFs); ++k) {
+    const double t0 = k * dt, t1 = t0 + dt;
+    core::ImuIncrement inc;
+    inc.dt_s = dt;
+    inc.dtheta_b_rad = angle(t1) - angle(t0);
+    inc.dv_b_mps = vel(t1) - vel(t0);
+    m.push(inc);
+  }
+  return m;
+}
+
+}  // namespace
+
+TEST(VibrationMeter, AToneAboveTheCornerIsMeasuredAtItsVariance) {
+  const double a = units::arcmin(0.5), b = 0.01;
+  const VibrationMeter m = run({a, 8.0, b, 4.0, 0.0}, 20.0);
+  ASSERT_TRUE(m.ready());
+  EXPECT_NEAR(m.angle_var_rad2().x(), 0.5 * a * a * gain(8.0, 2.0), 0.03 * 0.5 * a * a);
+  EXPECT_NEAR(m.vel_var_mps2().y(), 0.5 * b * b * gain(4.0, 2.0), 0.03 * 0.5 * b * b);
+  EXPECT_LT(m.angle_var_rad2().y(), 1e-20);
+  EXPECT_LT(m.vel_var_mps2().x(), 1e-20);
+}
+
+TEST(VibrationMeter, GravityATurnAndItsRollInAreNotVibration) {
+  // 10 °/s of turn reached by a 3 s roll-in, and 1 g for 40 s: only round-off is left
+  const VibrationMeter m = run({0.0, 0.0, 0.0, 0.0, units::deg(10.0)}, 40.0);
+  EXPECT_LT(std::sqrt(m.angle_var_rad2().z()), units::arcmin(0.001));
+  EXPECT_LT(std::sqrt(m.vel_var_mps2().z()), 1e-5);
+}
+
+TEST(VibrationMeter, ASlowOscillationIsMostlyRejected) {
+  const double a = units::arcmin(3.0);  // a flexure-sized swing at 0.5 Hz
+  const VibrationMeter m = run({a, 0.5, 0.0, 0.0, 0.0}, 30.0);
+  EXPECT_LT(m.angle_var_rad2().x(), 1e-3 * 0.5 * a * a);
+  EXPECT_NEAR(m.angle_var_rad2().x(), 0.5 * a * a * gain(0.5, 2.0), 0.2 * 0.5 * a * a * gain(0.5, 2.0));
+}
+
+TEST(VibrationMeter, NotReadyBeforeItSettlesAndBadConfigurationsAreNamed) {
+  EXPECT_FALSE(run({units::arcmin(1.0), 8.0, 0.0, 0.0, 0.0}, 0.9).ready());
+  VibrationMeter::Config c;
+  c.corner_hz = 150.0;
+  try {
+    VibrationMeter m(c);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("corner_hz"), std::string::npos);
+  }
+}
