@@ -171,6 +171,22 @@ def main():
                         qs = [max(r / s for r, s in zip(*res[(v, q, 90.0)])) for v in variants]
                         cons.append(f"{min(qs):.1f}–{max(qs):.1f}" if len(qs) > 1 else f"{qs[0]:.1f}")
                     md.append(f"| {k} | {b} | {m}× | " + " | ".join(cols) + " | " + ", ".join(cons) + " |")
+    md += ["", "Consistency at 90 s: |e| (RMS/σ of the best – worst axis) per variant, ζ_stat then φ", ""]
+    md.append("| wing | kind | band | A | " + " | ".join(f"ζ_stat {v}" for v in variants) + " | " +
+              " | ".join(f"φ {v}" for v in variants) + " |")
+    md.append("|" + " --- |" * (4 + 2 * len(variants)))
+    for w in a.wings.split(","):
+        for k in a.kinds.split(","):
+            for b in a.bands.split(","):
+                for m in amps:
+                    res = results[(k, b, m, w)]
+                    cols = []
+                    for q in ("zeta_stat", "phi"):
+                        for v in variants:
+                            rms, sig = res[(v, q, 90.0)]
+                            qs = [r / s for r, s in zip(rms, sig)]
+                            cols.append(f"{norm(rms):.2f} ({min(qs):.1f}–{max(qs):.1f})")
+                    md.append(f"| {w} | {k} | {b} | {m}× | " + " | ".join(cols) + " |")
     cell = next((c for c in results if "_".join([c[0], c[1], f"{c[2]}x", c[3]]) == a.table5), None)
     if cell:
         res = results[cell]

@@ -24,6 +24,7 @@ config::StationSpec station_of(const MonteCarloConfig& cfg, const VariantSpec& v
   config::StationSpec st = cfg.scenario.installation.station(cfg.scenario.simu[cfg.station].sensor_id);
   st.filter.model = v.model;
   if (v.denoise) st.filter.denoise = v.denoise;
+  if (v.match_noise_measured) st.filter.match_noise_measured = *v.match_noise_measured;
   if (cfg.settings) cfg.settings(st.filter);
   return st;
 }
@@ -120,19 +121,28 @@ void paper_rates(config::FilterSettings& f) {
 VariantSpec variant_spec(const std::string& name) {
   VariantSpec v;
   v.name = name;
-  const std::size_t slash = name.find('+');
-  v.model = name.substr(0, slash);
+  std::size_t at = name.find('+');
+  v.model = name.substr(0, at);
   config::model_choice(v.model);  // throws listing the names
-  if (slash != std::string::npos) {
-    const std::string opt = name.substr(slash + 1);
-    const std::string key = "denoise=";
-    if (opt.rfind(key, 0) != 0)
-      throw Error("variant '" + name + "': after the model only +denoise=off|on|auto is accepted");
-    try {
-      v.denoise = config::denoise_setting_from_string(opt.substr(key.size()));
-    } catch (const Error& e) {
-      throw Error("variant '" + name + "': " + e.what());
+  while (at != std::string::npos) {
+    const std::size_t next = name.find('+', at + 1);
+    const std::string opt = name.substr(at + 1, next == std::string::npos ? std::string::npos : next - at - 1);
+    const std::size_t eq = opt.find('=');
+    const std::string key = opt.substr(0, eq), value = eq == std::string::npos ? "" : opt.substr(eq + 1);
+    if (key == "denoise") {
+      try {
+        v.denoise = config::denoise_setting_from_string(value);
+      } catch (const Error& e) {
+        throw Error("variant '" + name + "': " + e.what());
+      }
+    } else if (key == "match_noise" && (value == "installation" || value == "measured")) {
+      v.match_noise_measured = value == "measured";
+    } else {
+      throw Error("variant '" + name +
+                  "': after the model only +denoise=off|on|auto and "
+                  "+match_noise=installation|measured are accepted");
     }
+    at = next;
   }
   return v;
 }

@@ -1,7 +1,8 @@
-// `denoise: auto` on two cells of the regime map (scripts/regime-map.py, docs/results.md): a
-// disturbance of the SIMU outputs above the cascade's edges, where denoising helps, and the same
-// kind inside its passband, where it does not; auto decides from the data alone, and then its
-// estimates are those of the mode it chose.
+// Two cells of the regime map (scripts/regime-map.py, docs/results.md), a disturbance of the SIMU
+// outputs above the cascade's edges and inside its passband: `denoise: auto` decides from the data
+// alone (on where denoising helps, off where it does not), and then its estimates are those of
+// the mode it chose; `match_noise: measured` makes the σ of a cell honest that the installation's
+// vibration modes leave overconfident.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -48,11 +49,12 @@ struct Cell {
   }
 };
 
-Cell run_cell(const sim::Scenario& sc) {
+Cell run_cell(const sim::Scenario& sc,
+              std::vector<std::string> variants = {"vatt+denoise=off", "vatt+denoise=on", "vatt+denoise=auto"}) {
   MonteCarloConfig c;
   c.scenario = sc;
   c.runs = 6;
-  c.variants = {variant_spec("vatt+denoise=off"), variant_spec("vatt+denoise=on"), variant_spec("vatt+denoise=auto")};
+  for (const std::string& v : variants) c.variants.push_back(variant_spec(v));
   return {run_monte_carlo(c)};
 }
 
@@ -81,4 +83,18 @@ TEST(DenoiseAuto, OffWhereTheDisturbanceIsInsideThePassbandAndTheEstimatesOfOff)
     EXPECT_EQ(a.stamp_ns, b.stamp_ns) << i;
     EXPECT_NEAR((a.zeta_stat_rad - b.zeta_stat_rad).norm(), 0.0, 1e-12) << i;
   }
+}
+
+TEST(MatchNoise, MeasuredMakesTheBoresightSigmaHonestWhereTheInstallationHasNoVibration) {
+  // the rigid wing's installation states no vibration; its SIMU outputs carry 2× the default's
+  // below the cascade's edges (the map at 90 s: RMS/σ 5.6–6.2 with the installation's R, 0.7–1.5 measured)
+  const Cell cell = run_cell(sensor_cell(false, 2.0), {"vatt", "vatt+match_noise=measured"});
+  const std::size_t end = cell.r.runs[0][0].t_s.size() - 1;
+  const AxisStats inst = stats_at(cell.r, 0, Quantity::kZetaStat, end);
+  const AxisStats meas = stats_at(cell.r, 1, Quantity::kZetaStat, end);
+  for (int a = 0; a < 3; ++a) {  // 6 runs: an RMS within about ±30 % (1σ)
+    EXPECT_GT(inst.rms[a] / inst.sigma[a], 2.5) << a;
+    EXPECT_LT(meas.rms[a] / meas.sigma[a], 1.8) << a;
+  }
+  EXPECT_LT(meas.rms.norm(), inst.rms.norm());  // and more accurate: 0.20′ against 0.65′ at 30 runs
 }

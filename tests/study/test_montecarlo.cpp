@@ -276,4 +276,9 @@ TEST(MonteCarlo, BadConfigurationIsAnError) {
   EXPECT_THROW(variant_spec("vatt+denoise=maybe"), Error);
   EXPECT_THROW(variant_spec("vatt+fast"), Error);
   EXPECT_THROW(variant_spec("vat+denoise=on"), Error);
+  const VariantSpec m = variant_spec("vatt30+denoise=on+match_noise=measured");
+  EXPECT_EQ(m.model, "vatt30");
+  EXPECT_EQ(m.denoise, config::DenoiseSetting::kOn);
+  EXPECT_EQ(m.match_noise_measured, true);
+  EXPECT_THROW(variant_spec("vatt+match_noise=guessed"), Error);
 }

@@ -32,12 +32,14 @@ namespace tadds::study {
 /// One filter of the study: a model of config::model_choices() (v, vatt, vatt-rw, vatt18, vatt24,
 /// vatt30, vatt-wavelet), tuned from the scenario's installation (never from its truth).
 struct VariantSpec {
-  std::string name;                               ///< label in tables, files and plots: MODEL or MODEL+denoise=SETTING
+  std::string name;                               ///< label in tables, files and plots: MODEL[+KEY=VALUE...]
   std::string model;                              ///< the filter model (config::model_choices())
   std::optional<config::DenoiseSetting> denoise;  ///< wavelet denoising (default: the model's own choice)
+  std::optional<bool> match_noise_measured;       ///< match noise from the data (default: the installation's)
 };
-/// "MODEL" or "MODEL+denoise=off|on|auto" (the installation's filter.model and filter.denoise, the
-/// options --variant and --denoise of `tadds align`). Throws tadds::Error listing the model names
+/// "MODEL", then optionally "+denoise=off|on|auto" and "+match_noise=installation|measured" (the
+/// installation's filter.model, filter.denoise and filter.match_noise; the options --variant,
+/// --denoise and --match-noise of `tadds align`). Throws tadds::Error listing the model names
 /// for an unknown one, or naming the bad setting.
 VariantSpec variant_spec(const std::string& name);
 
