@@ -345,7 +345,6 @@ struct Aligner::Impl {
     recent_w[recent_n % recent_w.size()] = s.dtheta_b_rad / s.dt_s;
     recent_a[recent_n % recent_a.size()] = s.dv_b_mps / s.dt_s;
     ++recent_n;
-    const double alpha = std::min(1.0, s.dt_s / 2.0);          // ~2 s memory
     const auto at = [&](const auto& ring, std::size_t back) {  // back = 0: the newest
       return ring[(recent_n - 1 - back) % ring.size()];
     };
@@ -359,10 +358,13 @@ struct Aligner::Impl {
       }
       auto& vw = bridge_var_w[k - 1];
       auto& va = bridge_var_a[k - 1];
-      if (bridge_samples[k - 1]++ == 0) {
+      // the mean of the first squares until ~2 s of them, then exponential with ~2 s memory
+      const double n = static_cast<double>(++bridge_samples[k - 1]);
+      if (n == 1.0) {  // (the arrays are not zero-initialised)
         vw = ew.cwiseAbs2();
         va = ea.cwiseAbs2();
       } else {
+        const double alpha = std::max(1.0 / n, std::min(1.0, s.dt_s / 2.0));
         vw += alpha * (ew.cwiseAbs2() - vw);
         va += alpha * (ea.cwiseAbs2() - va);
       }

@@ -60,8 +60,10 @@ struct StepEvents {
   bool vel_skipped_invalid = false;  // a velocity update was due but the MINS data lacks a needed group
 };
 
-/// Gap lengths whose bridging error is measured; longer gaps scale the longest one's by (k/K)².
-constexpr std::size_t kBridgeSpans = 4;
+/// Gap lengths whose bridging error is measured (> 99.9 % of the gaps at 20 % random loss); longer
+/// gaps scale the longest one's by (k/K)³, the growth measured up to 8 samples (the interpolation
+/// error of a gap of k samples sums k errors that grow with the distance from the ends).
+constexpr std::size_t kBridgeSpans = 8;
 using BridgeNoise = std::array<Vec3, kBridgeSpans>;
 
 class EngineBase {
@@ -156,7 +158,7 @@ class Engine final : public EngineBase {
     if ((s.status & core::kImuBridged) && (s.status & core::kImuBridgeGapMask)) {
       const std::size_t k = (s.status & core::kImuBridgeGapMask) >> 24;
       const std::size_t j = std::min(k, kBridgeSpans) - 1;
-      const double scale = k <= kBridgeSpans ? 1.0 : std::pow(static_cast<double>(k) / kBridgeSpans, 2);
+      const double scale = k <= kBridgeSpans ? 1.0 : std::pow(static_cast<double>(k) / kBridgeSpans, 3);
       bridge_theta_ += scale * bridge_var_w_[j] * s.dt_s * s.dt_s;
       bridge_v_ += scale * bridge_var_a_[j] * s.dt_s * s.dt_s;
     }
