@@ -52,7 +52,9 @@ namespace {
 struct RunOptions {
   ScenarioChoice scenario;
   std::string speed = "4";
-  std::optional<std::string> variant;  ///< filter model (default: the installation's)
+  std::optional<std::string> variant;      ///< filter model (default: the installation's)
+  std::optional<std::string> denoise;      ///< off | on | auto (default: the installation's)
+  std::optional<std::string> match_noise;  ///< installation | measured (default: the installation's)
   std::string out_dir = "tadds-run";
   double mins_wait_s = 0.0;  ///< 0: max(1 s, speed / 2 s)
   bool reliable = false;
@@ -201,6 +203,8 @@ class Run {
                                       "--qos-nav-reader",
                                       nav_r};
     if (o_.variant) align.insert(align.end(), {"--variant", *o_.variant});
+    if (o_.denoise) align.insert(align.end(), {"--denoise", *o_.denoise});
+    if (o_.match_noise) align.insert(align.end(), {"--match-noise", *o_.match_noise});
     align.insert(align.end(), common.begin(), common.end());
     const auto align_id = identity("align");
     align.insert(align.end(), align_id.begin(), align_id.end());
@@ -395,6 +399,11 @@ void register_run(CLI::App& app, Context& ctx) {
         config::model_choice(v);
         return std::string();
       });
+  sub->add_option("--denoise", o->denoise, "wavelet denoising: off, on or auto, as `tadds align --denoise`")
+      ->check(CLI::IsMember({"off", "on", "auto"}));
+  sub->add_option("--match-noise", o->match_noise,
+                  "R of the matches: installation or measured, as `tadds align --match-noise`")
+      ->check(CLI::IsMember({"installation", "measured"}));
   sub->add_option("--out", o->out_dir, "run directory (logs, states, truth, plots)")->capture_default_str();
   sub->add_option("--mins-wait", o->mins_wait_s, "alignment's wait for MINS data [s of SIMU time] (0: from --speed)")
       ->capture_default_str();
