@@ -491,6 +491,9 @@ struct Aligner::Impl {
     } else {
       if (vib) {
         vib->push(s);
+        // a match with the installation's R before the meter knows better would teach the filter
+        // more than the data holds (measured: the gyro bias's RMS/σ 5 instead of 3 at 10 s)
+        engine->hold_updates = !vib->ready();
         if (vib->ready()) {
           // what the data shows beyond the installation's vibration, already in R
           const Vec3 vel_declared_b =  // diag(C_ab diag(v) C_abᵀ)

@@ -85,6 +85,9 @@ class EngineBase {
     bridge_var_a_ = var_a;
   }
   bool initialized = false;
+  /// No measurement update while set (the schedule runs on): the Aligner holds them until the
+  /// measured match noise is known.
+  bool hold_updates = false;
   filter::UpdateCounters vel_c, att_c;
   Aligner::InnovationFn on_innovation;  // set by the Aligner (may be empty)
 
@@ -178,7 +181,7 @@ class Engine final : public EngineBase {
     const bool due_att = s.stamp_ns >= next_att_;
     if (due_vel) next_vel_ = next_multiple_after(s.stamp_ns, vel_period_);
     if (due_att) next_att_ = next_multiple_after(s.stamp_ns, att_period_);
-    if (m == nullptr) return ev;
+    if (m == nullptr || hold_updates) return ev;
 
     bool updated = false;
     if ((due_vel || due_att)) flush_propagation();

@@ -11,10 +11,11 @@ namespace tadds::pipeline {
 
 VibrationMeter::VibrationMeter(const Config& c) : cfg_(c) {
   if (!(c.fs_hz > 0.0) || !(c.corner_hz > 0.0 && c.corner_hz < 0.5 * c.fs_hz) || !(c.memory_s > 0.0) ||
-      !(c.settle_s >= 0.0))
-    throw Error("vibration meter: need fs_hz > 0, 0 < corner_hz < fs/2, memory_s > 0, settle_s >= 0 (got " +
-                std::to_string(c.fs_hz) + ", " + std::to_string(c.corner_hz) + ", " + std::to_string(c.memory_s) +
-                ", " + std::to_string(c.settle_s) + ")");
+      !(c.settle_s >= 0.0) || !(c.min_mean_s > 0.0))
+    throw Error(
+        "vibration meter: need fs_hz > 0, 0 < corner_hz < fs/2, memory_s > 0, settle_s >= 0, min_mean_s > 0 (got " +
+        std::to_string(c.fs_hz) + ", " + std::to_string(c.corner_hz) + ", " + std::to_string(c.memory_s) + ", " +
+        std::to_string(c.settle_s) + ", " + std::to_string(c.min_mean_s) + ")");
   dt_ = 1.0 / c.fs_hz;
   const double k = std::tan(units::kPi * c.corner_hz / c.fs_hz);
   n0_ = 1.0 / (1.0 + std::sqrt(2.0) * k + k * k);

@@ -77,7 +77,9 @@ TEST(VibrationMeter, ASlowOscillationIsMostlyRejected) {
 }
 
 TEST(VibrationMeter, NotReadyBeforeItSettlesAndBadConfigurationsAreNamed) {
-  EXPECT_FALSE(run({units::arcmin(1.0), 8.0, 0.0, 0.0, 0.0}, 0.9).ready());
+  EXPECT_FALSE(run({units::arcmin(1.0), 8.0, 0.0, 0.0, 0.0}, 0.9).ready());  // settling
+  EXPECT_FALSE(run({units::arcmin(1.0), 8.0, 0.0, 0.0, 0.0}, 1.9).ready());  // 0.9 s of the mean
+  EXPECT_TRUE(run({units::arcmin(1.0), 8.0, 0.0, 0.0, 0.0}, 2.1).ready());
   VibrationMeter::Config c;
   c.corner_hz = 150.0;
   try {

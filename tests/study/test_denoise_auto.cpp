@@ -87,7 +87,7 @@ TEST(DenoiseAuto, OffWhereTheDisturbanceIsInsideThePassbandAndTheEstimatesOfOff)
 
 TEST(MatchNoise, MeasuredMakesTheBoresightSigmaHonestWhereTheInstallationHasNoVibration) {
   // the rigid wing's installation states no vibration; its SIMU outputs carry 2× the default's
-  // below the cascade's edges (the map at 90 s: RMS/σ 5.6–6.2 with the installation's R, 0.7–1.5 measured)
+  // below the cascade's edges (the map at 90 s: RMS/σ 5.6–6.2 with the installation's R, 0.7–1.0 measured)
   const Cell cell = run_cell(sensor_cell(false, 2.0), {"vatt", "vatt+match_noise=measured"});
   const std::size_t end = cell.r.runs[0][0].t_s.size() - 1;
   const AxisStats inst = stats_at(cell.r, 0, Quantity::kZetaStat, end);
@@ -96,5 +96,5 @@ TEST(MatchNoise, MeasuredMakesTheBoresightSigmaHonestWhereTheInstallationHasNoVi
     EXPECT_GT(inst.rms[a] / inst.sigma[a], 2.5) << a;
     EXPECT_LT(meas.rms[a] / meas.sigma[a], 1.8) << a;
   }
-  EXPECT_LT(meas.rms.norm(), inst.rms.norm());  // and more accurate: 0.20′ against 0.65′ at 30 runs
+  EXPECT_LT(meas.rms.norm(), inst.rms.norm());  // and more accurate: 0.16′ against 0.65′ at 30 runs
 }

@@ -10,7 +10,7 @@
 // denoiser, if on): the cumulative angle Σ dθ and velocity Σ dv per axis through two
 // second-order Butterworth high-pass sections at f_c (fourth order: constants, ramps, parabolas
 // and cubics are removed — gravity, a steady turn, a roll-in), then an exponential mean of the
-// square with memory_s, from settle_s on. Each bilinear section
+// square with memory_s, from settle_s on; ready min_mean_s later. Each bilinear section
 //   H(z) = n (1 − z⁻¹)² / (1 + a1 z⁻¹ + a2 z⁻²), K = tan(π f_c/fs), n = 1/(1 + √2 K + K²),
 //   a1 = 2 (K² − 1) n, a2 = (1 − √2 K + K²) n
 // has b0 + b1 + b2 = 0, so the running sums can be re-based at any time without a transient.
@@ -26,14 +26,15 @@ class VibrationMeter {
  public:
   struct Config {
     double fs_hz = 200.0;
-    double corner_hz = 2.0;  ///< above the flexure (τ ≈ 0.5 s) and the manoeuvre
-    double memory_s = 5.0;   ///< of the exponential mean
-    double settle_s = 1.0;   ///< not ready before (the high-pass's start-up)
+    double corner_hz = 2.0;   ///< above the flexure (τ ≈ 0.5 s) and the manoeuvre
+    double memory_s = 5.0;    ///< of the exponential mean
+    double settle_s = 1.0;    ///< the high-pass's start-up, not counted
+    double min_mean_s = 1.0;  ///< then ready after this much of the mean
   };
   explicit VibrationMeter(const Config& c);
   void push(const core::ImuIncrement& s);
   void reset();
-  bool ready() const { return n_mean_ > 0; }
+  bool ready() const { return static_cast<double>(n_mean_) * dt_ >= cfg_.min_mean_s; }
   /// Variance of the angle above f_c [rad²] and of the velocity [m²/s²], per SIMU axis.
   const core::Vec3& angle_var_rad2() const { return var_angle_; }
   const core::Vec3& vel_var_mps2() const { return var_vel_; }
