@@ -169,7 +169,8 @@ struct Aligner::Impl {
   std::optional<denoise::StreamingDenoiser> den;  // also while probing: it checks dt_s
   std::vector<core::ImuIncrement> probe_raw;      // kAuto: the raw samples the rule looks at
   std::optional<denoise::AutoDecision> decision;
-  std::optional<VibrationMeter> vib;  // match_noise_from_data
+  std::optional<VibrationMeter> vib;       // match_noise_from_data
+  Vec3 declared_vel_var_b = Vec3::Zero();  // the installation's in SIMU axes: diag(C_ab diag(v) C_abᵀ)
   std::vector<core::ImuIncrement> den_out;
   NavBuffer nav;
   std::deque<core::ImuIncrement> pending;
@@ -232,6 +233,7 @@ struct Aligner::Impl {
       VibrationMeter::Config vc;
       vc.fs_hz = hz;
       vib.emplace(vc);
+      declared_vel_var_b = cfg.q_ab_nominal.toRotationMatrix().cwiseAbs2() * cfg.declared_vel_vibration_var_a_mps2;
     }
     if (denoise_on.value_or(true) && !den) {
       denoise::StreamingConfig sc = cfg.denoiser ? *cfg.denoiser : denoise::StreamingConfig::for_rate(hz);
@@ -496,10 +498,8 @@ struct Aligner::Impl {
         engine->hold_updates = !vib->ready();
         if (vib->ready()) {
           // what the data shows beyond the installation's vibration, already in R
-          const Vec3 vel_declared_b =  // diag(C_ab diag(v) C_abᵀ)
-              cfg.q_ab_nominal.toRotationMatrix().cwiseAbs2() * cfg.declared_vel_vibration_var_a_mps2;
           engine->set_extra_match_noise((vib->angle_var_rad2() - cfg.declared_att_vibration_var_b_rad2).cwiseMax(0.0),
-                                        (vib->vel_var_mps2() - vel_declared_b).cwiseMax(0.0));
+                                        (vib->vel_var_mps2() - declared_vel_var_b).cwiseMax(0.0));
         }
       }
       const StepEvents ev = engine->step(s, m);
