@@ -163,6 +163,7 @@ filter::FilterConfig filter_config(const StationSpec& s, const MinsSpec& mins, p
   }
   c.init_vel_sigma_n_mps = Vec3::Constant(std::sqrt(c.vel_meas_sigma_a_mps.squaredNorm() / 3.0 + sq(0.01)));
   Vec3 ra = angular_vibration_variance(s);
+  c.init_att_vib_sigma_b_rad = ra.cwiseSqrt();  // ζ_vib(0), part of φ(0) (filter/config.hpp)
   if (model == pipeline::StateModel::kVAtt18) {
     for (int ax = 0; ax < 3; ++ax) {
       const double sig = fx.angular_sigma_rad[ax];

@@ -30,6 +30,7 @@ void FilterConfig::validate() const {
   check(init_gyro_bias_sigma_b_radps, "init_gyro_bias_sigma_b_radps", true);
   check(init_mount_sigma_b_rad, "init_mount_sigma_b_rad", true);
   check(init_flex_sigma_b_rad, "init_flex_sigma_b_rad", false);
+  check(init_att_vib_sigma_b_rad, "init_att_vib_sigma_b_rad", false);
   check(init_flex_rate_sigma_b_radps, "init_flex_rate_sigma_b_radps", false);
   check(init_lever_arm_sigma_a_m, "init_lever_arm_sigma_a_m", true);
   check(init_lever_flex_sigma_a_m, "init_lever_flex_sigma_a_m", false);

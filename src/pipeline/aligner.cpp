@@ -170,6 +170,7 @@ struct Aligner::Impl {
   std::vector<core::ImuIncrement> probe_raw;      // kAuto: the raw samples the rule looks at
   std::optional<denoise::AutoDecision> decision;
   std::optional<VibrationMeter> vib;       // match_noise_from_data
+  bool vib_in_p0 = false;                  // its excess added to P0 since the last init
   Vec3 declared_vel_var_b = Vec3::Zero();  // the installation's in SIMU axes: diag(C_ab diag(v) C_abᵀ)
   std::vector<core::ImuIncrement> den_out;
   NavBuffer nav;
@@ -485,6 +486,7 @@ struct Aligner::Impl {
         return;
       }
       engine->init(s, *m);
+      vib_in_p0 = false;
       next_out = period_ns(cfg.output_rate_hz) ? now_ns : kNever;
       log(LogLevel::kInfo, "sensor " + std::to_string(cfg.sensor_id) +
                                ": alignment initialised from the MINS at t=" + std::to_string(core::ns_to_s(now_ns)) +
@@ -498,8 +500,11 @@ struct Aligner::Impl {
         engine->hold_updates = !vib->ready();
         if (vib->ready()) {
           // what the data shows beyond the installation's vibration, already in R
-          engine->set_extra_match_noise((vib->angle_var_rad2() - cfg.declared_att_vibration_var_b_rad2).cwiseMax(0.0),
-                                        (vib->vel_var_mps2() - declared_vel_var_b).cwiseMax(0.0));
+          const Vec3 att = (vib->angle_var_rad2() - cfg.declared_att_vibration_var_b_rad2).cwiseMax(0.0);
+          const Vec3 vel = (vib->vel_var_mps2() - declared_vel_var_b).cwiseMax(0.0);
+          engine->set_extra_match_noise(att, vel);
+          // and in φ(0), δV(0): the vibration at t0 went into the initial attitude and velocity
+          if (!vib_in_p0) vib_in_p0 = engine->add_initial_noise(att, vel);
         }
       }
       const StepEvents ev = engine->step(s, m);

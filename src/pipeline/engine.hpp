@@ -80,6 +80,11 @@ class EngineBase {
   /// Extra variance of the attitude match (SIMU axes, rad²) and of the velocity match (SIMU axes,
   /// m²/s²) on top of the configured R (Aligner: VibrationMeter).
   virtual void set_extra_match_noise(const Vec3& att_var_b_rad2, const Vec3& vel_var_b_mps2) = 0;
+  /// An independent part of φ(0) and δV(0) found after the start (SIMU axes at t0, rad² and m²/s²:
+  /// the vibration at t0 beyond the installation's, once measured), added as if it had been in
+  /// P0: Φ(t, t0) ΔP0 Φ(t, t0)ᵀ. Exact only before the first measurement update; false (nothing
+  /// added) after one.
+  virtual bool add_initial_noise(const Vec3& att_var_b_rad2, const Vec3& vel_var_b_mps2) = 0;
   void set_bridge_noise(const BridgeNoise& var_w, const BridgeNoise& var_a) {
     bridge_var_w_ = var_w;
     bridge_var_a_ = var_a;
@@ -124,6 +129,16 @@ class Engine final : public EngineBase {
     R_v_a_ = R_v_a_cfg_ + C_ab_nom_.transpose() * vel_var_b_mps2.asDiagonal() * C_ab_nom_;
   }
 
+  bool add_initial_noise(const Vec3& att_var_b_rad2, const Vec3& vel_var_b_mps2) override {
+    if (!since_init_valid_) return false;
+    flush_propagation();
+    Dyn dp0 = Dyn::Zero();
+    dp0.template block<3, 3>(L::kDv, L::kDv) = C_bn0_ * vel_var_b_mps2.asDiagonal() * C_bn0_.transpose();
+    dp0.template block<3, 3>(L::kPhi, L::kPhi) = C_bn0_ * att_var_b_rad2.asDiagonal() * C_bn0_.transpose();
+    ekf_.add_noise_dyn(phi_since_init_ * dp0 * phi_since_init_.transpose());
+    return true;
+  }
+
   void init(const core::ImuIncrement& s, const core::NavSample& m) override {
     const Mat3 C_an = m.q_an.toRotationMatrix();
     const Mat3 C_bn = C_an * C_ab_nom_.transpose();  // C̃_bn(0) = C_an C̃_ba
@@ -146,6 +161,9 @@ class Engine final : public EngineBase {
     vel_c.consecutive_rejected = att_c.consecutive_rejected = 0;
     C_an_last_ = C_an;
     C_bn_last_ = C_bn;
+    C_bn0_ = C_bn;
+    phi_since_init_.setIdentity();
+    since_init_valid_ = true;
     initialized = true;
   }
 
@@ -212,6 +230,7 @@ class Engine final : public EngineBase {
       }
     }
     if (updated) {
+      since_init_valid_ = false;
       feedback();
       if (ekf_.check_covariance(p0_) != filter::CovarianceStatus::kOk) ev.covariance_fault = true;
     }
@@ -353,7 +372,10 @@ class Engine final : public EngineBase {
     const Top f = f_acc_ / t_acc_;
     Cov qc = qc_const_;  // the constant part, plus the attitude-dependent one averaged over the step
     qc.template topLeftCorner<filter::kDyn, filter::kDyn>() += qc_top_acc_ / t_acc_;
-    ekf_.propagate(Model::discretise(f, qc, t_acc_, cfg_.filter.process));
+    const auto d = Model::discretise(f, qc, t_acc_, cfg_.filter.process);
+    ekf_.propagate(d);
+    // the (δV, φ) columns of Φ(t, t0): Φ's other rows have no δV or φ columns (layout.hpp)
+    if (since_init_valid_) phi_since_init_ = (d.phi_top.template leftCols<filter::kDyn>() * phi_since_init_).eval();
     if (!bridge_theta_.isZero(0.0) || !bridge_v_.isZero(0.0)) {
       const Mat3 C_bn = nav_.q_bn.toRotationMatrix();
       ekf_.add_noise(L::kPhi, C_bn * bridge_theta_.asDiagonal() * C_bn.transpose());
@@ -417,6 +439,10 @@ class Engine final : public EngineBase {
   double t_acc_ = 0.0;
   TimeNs next_vel_ = kNever, next_att_ = kNever;
   Mat3 C_an_last_ = Mat3::Identity(), C_bn_last_ = Mat3::Identity();
+  using Dyn = Eigen::Matrix<double, filter::kDyn, filter::kDyn>;
+  Mat3 C_bn0_ = Mat3::Identity();         // C̃_bn at init
+  Dyn phi_since_init_ = Dyn::Identity();  // (δV, φ) block of Φ(t, t0) while no update has happened
+  bool since_init_valid_ = false;
 };
 
 std::unique_ptr<EngineBase> make_engine_v15(const AlignerConfig& cfg);

@@ -98,3 +98,52 @@ TEST(MatchNoise, MeasuredMakesTheBoresightSigmaHonestWhereTheInstallationHasNoVi
   }
   EXPECT_LT(meas.rms.norm(), inst.rms.norm());  // and more accurate: 0.16′ against 0.65′ at 30 runs
 }
+
+namespace {
+
+/// The rigid wing with angular vibration as motion, inside the cascade's passband (8 Hz, 2′ rms per
+/// axis: 10× the default mode), no linear vibration; `declared`: the installation states the mode.
+sim::Scenario angular_motion_cell(bool declared) {
+  const std::string base =
+      ::testing::TempDir() + "/tadds_angvib_" + std::to_string(::getpid()) + (declared ? "_d" : "_u");
+  const std::string mode = "{frequency_hz: 8.0, damping: 0.1, sigma_arcmin: 2}";
+  std::ofstream(base + "_inst.yaml")
+      << "name: rigid_vibrating\nstations:\n  - sensor_id: 1\n    name: wing_pylon\n"
+      << "    rate_hz: 200\n    lever_arm_m: [-2.0, 4.5, 0.5]\n    lever_arm_sigma_m: 0.02\n"
+      << "    mounting_rpy_deg: [0, 0, 0]\n    mounting_sigma_deg: 1.0\n"
+      << "    grade: {accel_bias_ug: 200, accel_noise_ug_rthz: 50, gyro_bias_dph: 1.0, "
+         "gyro_noise_dph_rthz: 1.8}\n"
+      << "    structure: {model: rigid" << (declared ? ", vibration: {angular: [" + mode + "]}" : "") << "}\n";
+  std::ofstream(base + ".yaml") << "name: cell\ninstallation: " << base << "_inst.yaml\n"
+                                << "truth:\n  - sensor_id: 1\n    misalignment_deg: [0.5, 1.0, 1.0]\n"
+                                << "    structure: {model: rigid, vibration: {angular: [" << mode
+                                << "], linear: []}}\n";
+  sim::Scenario sc = sim::load_scenario(base + ".yaml");
+  std::remove((base + ".yaml").c_str());
+  std::remove((base + "_inst.yaml").c_str());
+  return sc;
+}
+
+void expect_honest(const Cell& cell, std::size_t v) {
+  const std::size_t end = cell.r.runs[v][0].t_s.size() - 1;
+  const AxisStats bg = stats_at(cell.r, v, Quantity::kGyroBias, index_at(cell.r, 10.0));
+  const AxisStats zs = stats_at(cell.r, v, Quantity::kZetaStat, end);
+  for (int a = 0; a < 3; ++a) {  // 6 runs: an RMS within about ±30 % (1σ)
+    EXPECT_LT(bg.rms[a] / bg.sigma[a], 1.8) << cell.r.config.variants[v].name << " gyro bias at 10 s, axis " << a;
+    EXPECT_LT(zs.rms[a] / zs.sigma[a], 1.8) << cell.r.config.variants[v].name << " ζ_stat at the end, axis " << a;
+  }
+}
+
+}  // namespace
+
+TEST(MatchNoise, TheVibrationAtTheStartIsInTheInitialAttitudeUncertainty) {
+  // The SIMU's initial attitude takes the vibration angle of t0 with it, an error of no state.
+  // Without it in P0 (before): gyro bias RMS/σ 3.8–5.2 at 10 s, ζ_stat 2.2–3.6 at 90 s (10 runs),
+  // with the mode declared in the installation (R right from t0).
+  expect_honest(run_cell(angular_motion_cell(true), {"vatt"}), 0);
+}
+
+TEST(MatchNoise, MeasuredPutsTheVibrationAtTheStartIntoTheInitialUncertaintyToo) {
+  // The installation states no vibration; the meter finds it and adds it, propagated from t0.
+  expect_honest(run_cell(angular_motion_cell(false), {"vatt+match_noise=measured"}), 0);
+}

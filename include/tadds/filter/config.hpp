@@ -10,6 +10,10 @@
 // an exact correlation: the attitude observation is zero at t0 whatever ζ is. P0 carries it:
 //   P_φφ = C (P_s + P_f) Cᵀ + P_φ,extra,  P_φs = −C P_s,  P_φf = −C P_f   (C = C_bn(0)),
 // where P_φ,extra is a small independent attitude uncertainty (numerics, MINS attitude error).
+// The angular vibration at t0 is part of φ(0) too, φ(0) = −C (ζ(0) + ζ_vib(0)), but of no state:
+// it stays in the SIMU attitude as an independent error, P_φφ += C P_vib Cᵀ (P_vib the vibration's
+// variance, the same that enters R_att). Without it the filter takes the attitude observation to
+// be known to P_φ,extra at t0 and puts a persistent ζ_vib(0) into the gyro bias and ζ.
 // Without a ζ_flex state (V, 18 states) there is no P_φf: the flexure's part of φ(0) is then an
 // independent attitude error (it decays instead of staying in a constant ζ). In V (no ζ states)
 // the whole mounting uncertainty is P_φφ.
@@ -30,7 +34,8 @@ struct FilterConfig {
   core::Vec3 init_accel_bias_sigma_b_mps2 = core::Vec3::Constant(200.0 * units::kMicroG_mps2);
   core::Vec3 init_gyro_bias_sigma_b_radps = core::Vec3::Constant(units::kDegPerHour_radps);  ///< 1 °/h
   core::Vec3 init_mount_sigma_b_rad = core::Vec3::Constant(units::deg(1.0));                 ///< ζ_stat, 1°
-  core::Vec3 init_flex_sigma_b_rad = core::Vec3::Zero();  ///< ζ_flex(0) (all layouts: part of φ(0))
+  core::Vec3 init_flex_sigma_b_rad = core::Vec3::Zero();     ///< ζ_flex(0) (all layouts: part of φ(0))
+  core::Vec3 init_att_vib_sigma_b_rad = core::Vec3::Zero();  ///< ζ_vib(0): the angular vibration's 1σ (SIMU axes)
   /// ζ̇_flex(0) of the second-order flexure (24 states; its stationary 1σ β σ). Uncorrelated with
   /// ζ_flex(0) (a stationary process and its rate are), so it has no share in φ(0).
   core::Vec3 init_flex_rate_sigma_b_radps = core::Vec3::Zero();
@@ -61,7 +66,8 @@ StateCov<L> initial_covariance(const FilterConfig& c, const core::Mat3& C_bn0) {
   const auto d = [](const core::Vec3& s) -> core::Mat3 { return s.cwiseAbs2().asDiagonal(); };
   const core::Mat3 ps = d(c.init_mount_sigma_b_rad), pf = d(c.init_flex_sigma_b_rad);
   p.template block<3, 3>(L::kDv, L::kDv) = d(c.init_vel_sigma_n_mps);
-  p.template block<3, 3>(L::kPhi, L::kPhi) = C_bn0 * (ps + pf) * C_bn0.transpose() + d(c.init_att_extra_sigma_n_rad);
+  p.template block<3, 3>(L::kPhi, L::kPhi) =
+      C_bn0 * (ps + pf + d(c.init_att_vib_sigma_b_rad)) * C_bn0.transpose() + d(c.init_att_extra_sigma_n_rad);
   p.template block<3, 3>(L::kAccelBias, L::kAccelBias) = d(c.init_accel_bias_sigma_b_mps2);
   p.template block<3, 3>(L::kGyroBias, L::kGyroBias) = d(c.init_gyro_bias_sigma_b_radps);
   p.template block<3, 3>(L::kLeverArm, L::kLeverArm) = d(c.init_lever_arm_sigma_a_m);

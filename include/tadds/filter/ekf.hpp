@@ -157,6 +157,11 @@ class Ekf {
     p_.template block<3, 3>(offset, offset) += 0.5 * (q + q.transpose());
   }
 
+  /// Adds a symmetric kDyn×kDyn covariance to the (δV, φ) block of P (rows/columns 0..kDyn-1).
+  void add_noise_dyn(const Eigen::Matrix<double, kDyn, kDyn>& q) {
+    p_.template topLeftCorner<kDyn, kDyn>() += 0.5 * (q + q.transpose());
+  }
+
   /// Finite and positive definite? Repairs P if not (see the header comment).
   CovarianceStatus check_covariance(const Cov& fallback) {
     if (!p_.allFinite()) {
