@@ -9,6 +9,7 @@
 #include "tadds/core/markov.hpp"
 #include "tadds/core/rotations.hpp"
 #include "tadds/core/units.hpp"
+#include "tadds/pipeline/vibration_meter.hpp"
 
 namespace tadds::config {
 
@@ -47,6 +48,37 @@ Vec3 linear_vibration_rate_variance(const StationSpec& s) {
 Vec3 lever_rate_variance(const StationSpec& s, bool flexure_in_states) {
   const Vec3 v = flexure_in_states ? Vec3::Zero() : linear_flexure_rate_variance(s.flexure);
   return v + linear_vibration_rate_variance(s);
+}
+
+/// What the installation's model holds of the angle and of the velocity as the VibrationMeter
+/// sees them (above its corner): the vibration modes (in R) and the flexure (in states, or in R),
+/// per axis — what the meter measures beyond this is what the model lacks.
+Vec3 model_angle_variance_above_meter(const StationSpec& s) {
+  const double fc = pipeline::VibrationMeter::Config{}.corner_hz;
+  Vec3 v = Vec3::Zero();
+  for (int ax = 0; ax < 3; ++ax) {
+    for (const auto& m : s.vibration.angular) {
+      if (m.sigma[ax] > 0.0) v[ax] += GaussMarkov::resonant2(m.frequency_hz, m.damping, m.sigma[ax]).variance_above(fc);
+    }
+    const FlexureSpec& f = s.flexure;
+    if (f.angular_sigma_rad[ax] > 0.0 && f.angular_tau_s[ax] > 0.0)
+      v[ax] += GaussMarkov::critically_damped(2, f.angular_sigma_rad[ax], f.angular_tau_s[ax]).variance_above(fc);
+  }
+  return v;
+}
+Vec3 model_velocity_variance_above_meter(const StationSpec& s) {
+  const double fc = pipeline::VibrationMeter::Config{}.corner_hz;
+  Vec3 v = Vec3::Zero();
+  for (int ax = 0; ax < 3; ++ax) {
+    for (const auto& m : s.vibration.linear) {
+      if (m.sigma[ax] > 0.0)
+        v[ax] += GaussMarkov::resonant3_accel(m.frequency_hz, m.damping, m.sigma[ax]).variance_above(fc, 1);
+    }
+    const FlexureSpec& f = s.flexure;
+    if (f.linear_sigma_m[ax] > 0.0 && f.linear_tau_s[ax] > 0.0)
+      v[ax] += GaussMarkov::critically_damped(3, f.linear_sigma_m[ax], f.linear_tau_s[ax]).variance_above(fc, 1);
+  }
+  return v;
 }
 
 Vec3 angular_vibration_variance(const StationSpec& s) {
@@ -211,8 +243,8 @@ pipeline::AlignerConfig aligner_config(const StationSpec& s, const MinsSpec& min
   a.health_hold_s = f.health_hold_s;
   a.filter = filter_config(s, mins, m.model, m.flex, f.att_rate_hz > 0.0 ? f.att_rate_hz : 20.0);
   a.match_noise_from_data = f.match_noise_measured;
-  a.declared_att_vibration_var_b_rad2 = angular_vibration_variance(s);
-  a.declared_vel_vibration_var_a_mps2 = linear_vibration_rate_variance(s);
+  a.declared_att_vibration_var_b_rad2 = model_angle_variance_above_meter(s);
+  a.declared_vel_vibration_var_a_mps2 = model_velocity_variance_above_meter(s);
   a.filter.vel_gate_nis = f.vel_gate_nis;
   a.filter.att_gate_nis = f.att_gate_nis;
   a.filter.max_consecutive_rejects = f.max_consecutive_rejects;

@@ -6,6 +6,8 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <cmath>
+#include <complex>
+#include <string>
 
 #include "tadds/core/error.hpp"
 #include "tadds/core/units.hpp"
@@ -133,6 +135,34 @@ GaussMarkov GaussMarkov::resonant3_accel(double freq_hz, double damping, double 
   c << w * w * w, (1.0 + 2.0 * damping) * w * w, (2.0 * damping + 1.0) * w;
   const GaussMarkov unit(c, 1.0);
   return GaussMarkov(c, sigma_acc * sigma_acc / unit.p_inf()(2, 2));
+}
+
+double GaussMarkov::variance_above(double corner_hz, int k) const {
+  if (!(corner_hz > 0.0) || !std::isfinite(corner_hz)) throw Error("GaussMarkov: corner frequency must be > 0");
+  if (k < 0 || k >= order()) throw Error("GaussMarkov: no state component " + std::to_string(k));
+  const int n = order();
+  const double wc = 2.0 * units::kPi * corner_hz;
+  const auto integrand = [&](double w) {  // S_k(ω) |H(ω)|², per unit ω
+    Eigen::MatrixXcd m = -Eigen::MatrixXcd(a_.cast<std::complex<double>>());
+    for (int i = 0; i < n; ++i) m(i, i) += std::complex<double>(0.0, w);
+    const std::complex<double> g = m.inverse()(k, n - 1);
+    const double u4 = std::pow(w / wc, 4);
+    const double h = u4 / (1.0 + u4);
+    return q_ * std::norm(g) * h * h;
+  };
+  // ∫ f(ω) dω = ∫ f(e^t) e^t dt on t = ln ω, composite Simpson over 12 decades around the corner
+  // and the process's own time scale
+  const double scale = std::pow(std::abs(a_(n - 1, 0)), 1.0 / n);
+  const double lo = std::log(1e-6 * std::min(wc, scale)), hi = std::log(1e6 * std::max(wc, scale));
+  const int steps = 20000;
+  const double h = (hi - lo) / steps;
+  double sum = 0.0;
+  for (int i = 0; i <= steps; ++i) {
+    const double t = lo + i * h, w = std::exp(t);
+    const double c = (i == 0 || i == steps) ? 1.0 : (i % 2 ? 4.0 : 2.0);
+    sum += c * integrand(w) * w;
+  }
+  return sum * h / 3.0 / units::kPi;
 }
 
 double GaussMarkov::autocorrelation(double tau_s) const {

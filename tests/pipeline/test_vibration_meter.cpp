@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "tadds/core/error.hpp"
+#include "tadds/core/markov.hpp"
 #include "tadds/core/units.hpp"
 #include "tadds/pipeline/vibration_meter.hpp"
 
@@ -88,4 +90,70 @@ TEST(VibrationMeter, NotReadyBeforeItSettlesAndBadConfigurationsAreNamed) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("corner_hz"), std::string::npos);
   }
+}
+
+TEST(VibrationMeter, WhatItReadsOfAGaussMarkovProcessIsItsVarianceAboveTheCorner) {
+  // core::GaussMarkov::variance_above is what the tuning subtracts from the meter's reading for
+  // the installation's own flexure and vibration modes: it must be what the meter reads of them.
+  struct Case {
+    core::GaussMarkov gm;
+    int component;  // 0: an angle (on x), 1: a velocity, the rate of a position (on y)
+  };
+  const Case cases[] = {
+      {core::GaussMarkov::critically_damped(2, units::arcmin(3.0), 0.5), 0},  // angular flexure
+      {core::GaussMarkov::resonant2(8.0, 0.1, units::arcmin(2.0)), 0},        // an angular mode
+      {core::GaussMarkov::critically_damped(3, 0.01, 1.0), 1},                // linear flexure
+  };
+  for (const Case& c : cases) {
+    const core::GaussMarkov::Discrete d = c.gm.discretize(1.0 / kFs);
+    std::mt19937_64 rng(7);
+    std::normal_distribution<double> n01;
+    Eigen::VectorXd s = c.gm.stationary_sqrt() * Eigen::Vector3d(n01(rng), n01(rng), n01(rng)).head(c.gm.order());
+    VibrationMeter m({});
+    double sum = 0.0;
+    int count = 0;
+    for (int k = 0; k < static_cast<int>(600.0 * kFs); ++k) {
+      Eigen::VectorXd z(c.gm.order());
+      for (int i = 0; i < z.size(); ++i) z(i) = n01(rng);
+      const Eigen::VectorXd next = d.phi * s + d.l * z;
+      core::ImuIncrement inc;
+      inc.dt_s = 1.0 / kFs;
+      if (c.component == 0) {
+        inc.dtheta_b_rad.x() = next(0) - s(0);
+      } else {
+        inc.dv_b_mps.y() = next(1) - s(1);
+      }
+      m.push(inc);
+      s = next;
+      if (m.ready() && k % 200 == 0) {
+        sum += c.component == 0 ? m.angle_var_rad2().x() : m.vel_var_mps2().y();
+        ++count;
+      }
+    }
+    const double want = c.gm.variance_above(2.0, c.component);
+    // the mean of ~600 s of a 5 s exponential mean: a few % of sampling spread
+    EXPECT_NEAR(sum / count / want, 1.0, 0.08) << "order " << c.gm.order() << ", component " << c.component;
+    EXPECT_LT(want, c.gm.p_inf()(c.component, c.component));
+  }
+}
+
+TEST(GaussMarkovVarianceAbove, AllOfItFarAboveTheCornerTheFlatPartBelowItRemovedAndBadArgumentsNamed) {
+  // A corner far below the process: what the high-pass removes is the flat low end of the
+  // spectrum, S(0) ω_c K / π with K = ∫₀^∞ (1 − |H(u)|²) du (u = ω/ω_c) and S(0) = q / a₀².
+  double k = 0.0;
+  for (int i = 0; i < 200000; ++i) {
+    const double u = (i + 0.5) * 1e-4, u4 = std::pow(u, 4);
+    k += (1.0 - (u4 / (1.0 + u4)) * (u4 / (1.0 + u4))) * 1e-4;
+  }
+  const core::GaussMarkov mode = core::GaussMarkov::resonant2(8.0, 0.1, units::arcmin(2.0));
+  const core::GaussMarkov flex = core::GaussMarkov::critically_damped(2, units::arcmin(3.0), 0.5);
+  for (const core::GaussMarkov* gm : {&mode, &flex}) {
+    const double a0 = -gm->a()(1, 0), fc = 0.01, wc = 2.0 * units::kPi * fc;
+    const double removed = gm->q() / (a0 * a0) * wc * k / units::kPi;
+    EXPECT_NEAR((gm->p_inf()(0, 0) - gm->variance_above(fc)) / removed, 1.0, 0.01);
+  }
+  EXPECT_NEAR(mode.variance_above(0.01, 1) / mode.p_inf()(1, 1), 1.0, 1e-6);  // the rate has no low end
+  EXPECT_LT(mode.variance_above(500.0) / mode.p_inf()(0, 0), 1e-6);
+  EXPECT_THROW(flex.variance_above(0.0), Error);
+  EXPECT_THROW(flex.variance_above(2.0, 2), Error);
 }

@@ -88,10 +88,11 @@ struct AlignerConfig {
   filter::FilterConfig filter;
   /// Match noise from the data (VibrationMeter): once the meter is ready, the attitude and velocity
   /// matches' R are those of `filter` plus what the measured variance above the meter's corner
-  /// exceeds the installation's vibration by (the `declared_*` terms that `filter`'s R holds).
+  /// exceeds what the installation's model already holds there (the `declared_*` terms: its
+  /// vibration modes, in `filter`'s R, and its flexure, in states or R, as the meter sees them).
   bool match_noise_from_data = false;
-  core::Vec3 declared_att_vibration_var_b_rad2 = core::Vec3::Zero();  ///< in filter.att_meas_sigma_b_rad²
-  core::Vec3 declared_vel_vibration_var_a_mps2 = core::Vec3::Zero();  ///< in filter.vel_meas_sigma_a_mps²
+  core::Vec3 declared_att_vibration_var_b_rad2 = core::Vec3::Zero();  ///< angle above the corner [rad²]
+  core::Vec3 declared_vel_vibration_var_a_mps2 = core::Vec3::Zero();  ///< velocity above the corner [m²/s²]
 
   double vel_update_hz = 1.0;       ///< velocity-matching rate (0: off)
   double att_update_hz = 20.0;      ///< attitude-matching rate (0: off; ignored by V)
