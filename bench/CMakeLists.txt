@@ -20,3 +20,11 @@ add_executable(denoise_figures denoise_figures.cpp)
 target_link_libraries(denoise_figures PRIVATE tadds_denoise_measures tadds_warnings)
 target_compile_definitions(denoise_figures PRIVATE
                            TADDS_DENOISE_GOLDEN="${PROJECT_BINARY_DIR}/tests/denoise/pywt_golden.txt")
+
+# The host's floor under the pipeline's latency (docs/performance.md): one thread-to-thread
+# hand-over to a sleeping receiver, no DDS; a plain harness printing percentiles (Linux only).
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
+  find_package(Threads REQUIRED)
+  add_executable(wakeup_floor wakeup_floor.cpp)
+  target_link_libraries(wakeup_floor PRIVATE Threads::Threads tadds_warnings)
+endif()
