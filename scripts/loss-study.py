@@ -69,6 +69,27 @@ def score(est_path, truth_path, t_from):
     return n, beyond, per_axis, worst, err, sig, conv
 
 
+def align_offline(a, d, seed, pct):
+    """`tadds simulate` (once per seed), drop pct % of the SIMU (and with --mins-loss the MINS) rows,
+    `tadds align --offline`; returns the state file."""
+    if not os.path.exists(os.path.join(d, "simu_1_truth.csv")):
+        subprocess.run([a.tadds, "simulate", "--seed", str(seed), "--out", d], check=True,
+                       stdout=subprocess.DEVNULL)
+    simu = os.path.join(d, f"simu_1_drop{pct:g}.csv")
+    drop(os.path.join(d, "simu_1_imu.csv"), simu, pct, 1000 + seed)
+    mins = os.path.join(d, "mins_nav.csv")
+    tag = f"drop{pct:g}"
+    if a.mins_loss:
+        tag += "m"
+        mins = os.path.join(d, f"mins_nav_drop{pct:g}.csv")
+        drop(os.path.join(d, "mins_nav.csv"), mins, pct, 5000 + seed)
+    out = os.path.join(d, f"align_{tag}.csv")
+    subprocess.run([a.tadds, "align", "--offline", "--installation", os.path.join(d, "installation.yaml"),
+                    "--mins", mins, "--simu", simu, "--out", out,
+                    "--calibration", ""], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--tadds", default=os.path.join(os.path.dirname(__file__), "..", "build", "src", "cli", "tadds"))
@@ -103,33 +124,10 @@ def main():
                 if not os.path.exists(os.path.join(d, "align", "align_1.csv")):
                     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                                    env=dict(os.environ, TADDS=os.path.abspath(a.tadds)))
-                n, b, pa, q, err, sig, conv = score(os.path.join(d, "align", "align_1.csv"),
-                                                    os.path.join(d, "sim", "simu_1_truth.csv"), a.t_from)
-                tot_n += n
-                tot_b += b
-                tot_axis = [x + y for x, y in zip(tot_axis, pa)]
-                worst_share = max(worst_share, b / max(n, 1))
-                worst_q = max(worst_q, q)
-                errs.append(err)
-                sigs.append(sig)
-                convs += conv
-                continue
-            if not os.path.exists(os.path.join(d, "simu_1_truth.csv")):
-                subprocess.run([a.tadds, "simulate", "--seed", str(seed), "--out", d], check=True,
-                               stdout=subprocess.DEVNULL)
-            simu = os.path.join(d, f"simu_1_drop{pct:g}.csv")
-            drop(os.path.join(d, "simu_1_imu.csv"), simu, pct, 1000 + seed)
-            mins = os.path.join(d, "mins_nav.csv")
-            tag = f"drop{pct:g}"
-            if a.mins_loss:
-                tag += "m"
-                mins = os.path.join(d, f"mins_nav_drop{pct:g}.csv")
-                drop(os.path.join(d, "mins_nav.csv"), mins, pct, 5000 + seed)
-            out = os.path.join(d, f"align_{tag}.csv")
-            subprocess.run([a.tadds, "align", "--offline", "--installation", os.path.join(d, "installation.yaml"),
-                            "--mins", mins, "--simu", simu, "--out", out,
-                            "--calibration", ""], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-            n, b, pa, q, err, sig, conv = score(out, os.path.join(d, "simu_1_truth.csv"), a.t_from)
+                est, truth = os.path.join(d, "align", "align_1.csv"), os.path.join(d, "sim", "simu_1_truth.csv")
+            else:
+                est, truth = align_offline(a, d, seed, pct), os.path.join(d, "simu_1_truth.csv")
+            n, b, pa, q, err, sig, conv = score(est, truth, a.t_from)
             tot_n += n
             tot_b += b
             tot_axis = [x + y for x, y in zip(tot_axis, pa)]
