@@ -142,13 +142,13 @@ double GaussMarkov::variance_above(double corner_hz, int k) const {
   if (k < 0 || k >= order()) throw Error("GaussMarkov: no state component " + std::to_string(k));
   const int n = order();
   const double wc = 2.0 * units::kPi * corner_hz;
+  // companion form with the noise on the last state: x_k = s^k / p(s) w, p(s) = s^n − Σ A(n−1,j) s^j
   const auto integrand = [&](double w) {  // S_k(ω) |H(ω)|², per unit ω
-    Eigen::MatrixXcd m = -Eigen::MatrixXcd(a_.cast<std::complex<double>>());
-    for (int i = 0; i < n; ++i) m(i, i) += std::complex<double>(0.0, w);
-    const std::complex<double> g = m.inverse()(k, n - 1);
+    std::complex<double> p = std::pow(std::complex<double>(0.0, w), n);
+    for (int j = 0; j < n; ++j) p -= a_(n - 1, j) * std::pow(std::complex<double>(0.0, w), j);
     const double u4 = std::pow(w / wc, 4);
     const double h = u4 / (1.0 + u4);
-    return q_ * std::norm(g) * h * h;
+    return q_ * std::pow(w, 2 * k) / std::norm(p) * h * h;
   };
   // ∫ f(ω) dω = ∫ f(e^t) e^t dt on t = ln ω, composite Simpson over 12 decades around the corner
   // and the process's own time scale

@@ -43,7 +43,8 @@ class GaussMarkov {
   /// Variance of state component `k` (0: x, 1: ẋ, ...) after a fourth-order high-pass at
   /// `corner_hz`, two second-order Butterworth sections, |H(f)|² = (u⁴ / (1 + u⁴))² with u = f/f_c
   /// (the analog form of pipeline::VibrationMeter's): (1/π) ∫₀^∞ S_k(ω) |H|² dω with
-  /// S_k(ω) = q |[(iω I − A)⁻¹]_{k,n−1}|², integrated numerically (relative error < 1e-6).
+  /// S_k(ω) = q ω^{2k} / |p(iω)|² (p the characteristic polynomial), integrated numerically
+  /// (relative error < 1e-6).
   double variance_above(double corner_hz, int k = 0) const;
   /// Smallest lag at which R(τ)/R(0) = 1/e (throws if there is none within 1000 / |a_0|^(1/n)).
   double correlation_time_s() const;
