@@ -8,6 +8,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <regex>
 #include <set>
 #include <vector>
@@ -70,6 +71,17 @@ ShmCleanup clean_stale_shared_memory(std::chrono::seconds min_age, const std::st
   static const std::regex port_lock("^fastrtps_port[0-9]{1,5}_el$");
   ShmCleanup done;
   std::error_code ec;
+  // A port is also the name its senders find it by: a live process that wrote to a killed
+  // listener's port keeps it mapped, and a new listener with the same port number must open that
+  // same file (Fast DDS resets a zombie port in place). Removed while mapped, the new listener
+  // gets a new file and the live senders write into the old one: they never reach it. So a port
+  // goes only when no process maps it (and not at all if some process's maps cannot be read).
+  std::set<std::string> mapped;
+  std::optional<bool> maps_complete;
+  const auto is_mapped = [&](const fs::path& p) {
+    if (!maps_complete) maps_complete = mapped_files(dir, ignore_unreadable_processes, mapped);
+    return !*maps_complete || mapped.count(fs::weakly_canonical(p).string()) != 0;
+  };
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string name = it->path().filename().string();
     const bool is_segment = std::regex_match(name, segment_lock), is_port = std::regex_match(name, port_lock);
@@ -77,9 +89,11 @@ ShmCleanup clean_stale_shared_memory(std::chrono::seconds min_age, const std::st
     const std::string lock = it->path().string();
     if (!stale(lock, min_age)) continue;
     const std::string base = name.substr(0, name.size() - 3);
+    const fs::path mutex = fs::path(dir) / ("sem." + base + "_mutex");
+    if (is_port && (is_mapped(fs::path(dir) / base) || is_mapped(mutex))) continue;
     std::error_code rm;
     fs::remove(fs::path(dir) / base, rm);
-    if (is_port) fs::remove(fs::path(dir) / ("sem." + base + "_mutex"), rm);
+    if (is_port) fs::remove(mutex, rm);
     fs::remove(lock, rm);
     ++(is_port ? done.ports : done.segments);
   }
@@ -102,16 +116,13 @@ ShmCleanup clean_stale_shared_memory(std::chrono::seconds min_age, const std::st
     if (base != name && fs::exists(fs::path(dir) / base)) continue;  // the port's own pass takes it
     if (old_enough(it->path().string(), min_age)) orphans.push_back(it->path());
   }
-  std::set<std::string> mapped;
-  if (orphans.empty() || !mapped_files(dir, ignore_unreadable_processes, mapped)) return done;
   for (const fs::path& p : orphans) {
-    const std::string full = fs::weakly_canonical(p).string();
-    if (mapped.count(full) != 0) continue;
+    if (is_mapped(p)) continue;
     std::error_code rm;
     const std::string name = p.filename().string();
     if (name.rfind("sem.", 0) != 0) {
       const fs::path mutex = p.parent_path() / ("sem." + name + "_mutex");
-      if (mapped.count(fs::weakly_canonical(mutex).string()) != 0) continue;
+      if (is_mapped(mutex)) continue;
       fs::remove(mutex, rm);
     }
     if (fs::remove(p, rm)) ++done.orphan_ports;

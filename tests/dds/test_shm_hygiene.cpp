@@ -47,7 +47,9 @@ TEST(ShmHygiene, RemovesOnlyTheFilesNoLiveProcessHolds) {
   ASSERT_GE(held, 0);
   ASSERT_EQ(::flock(held, LOCK_EX | LOCK_NB), 0);
 
-  const tadds::dds::ShmCleanup c = tadds::dds::clean_stale_shared_memory(std::chrono::seconds(10), dir.string());
+  // (a port goes only if no process maps it: this process reads its own maps; PID 1 of a container
+  // may not be readable, hence the flag)
+  const tadds::dds::ShmCleanup c = tadds::dds::clean_stale_shared_memory(std::chrono::seconds(10), dir.string(), true);
   EXPECT_EQ(c.ports, 1);
   EXPECT_EQ(c.segments, 1);
   EXPECT_FALSE(fs::exists(dir / "fastrtps_port7411"));
@@ -88,6 +90,29 @@ TEST(ShmHygiene, RemovesPortsLeftWithoutLockOnlyWhenNoProcessMapsThem) {
   for (const char* kept :
        {"fastrtps_port7422", "sem.fastrtps_port7422_mutex", "fastrtps_port7423", "sem.fastrtps_port7423_mutex"})
     EXPECT_TRUE(fs::exists(dir / kept)) << kept;
+  ::munmap(map, 1);
+  ::close(fd);
+  fs::remove_all(dir);
+}
+
+TEST(ShmHygiene, AStalePortThatALiveSenderStillMapsIsKept) {
+  // A killed listener's port (its lock free) that a live process still maps, as a sender does:
+  // removing it would leave that sender writing into a file the next listener of that port never
+  // opens.
+  const fs::path dir = fs::temp_directory_path() / ("tadds_shm_sender_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  make_port(dir, 7431, true);  // stale lock, mapped below
+  make_port(dir, 7432, true);  // stale lock, mapped by nobody: removed
+  const int fd = ::open((dir / "fastrtps_port7431").c_str(), O_RDWR);
+  ASSERT_GE(fd, 0);
+  void* map = ::mmap(nullptr, 1, PROT_READ, MAP_SHARED, fd, 0);
+  ASSERT_NE(map, MAP_FAILED);
+  const tadds::dds::ShmCleanup c = tadds::dds::clean_stale_shared_memory(std::chrono::seconds(10), dir.string(), true);
+  EXPECT_EQ(c.ports, 1);
+  for (const char* kept : {"fastrtps_port7431", "sem.fastrtps_port7431_mutex", "fastrtps_port7431_el"})
+    EXPECT_TRUE(fs::exists(dir / kept)) << kept;
+  EXPECT_FALSE(fs::exists(dir / "fastrtps_port7432"));
   ::munmap(map, 1);
   ::close(fd);
   fs::remove_all(dir);

@@ -5,10 +5,13 @@
 // `fastdds shm clean` does, done by every tadds participant at start: files whose lock nobody
 // holds are removed. Only files older than `min_age` are touched, so that a participant of
 // another process that is being created at this instant (its lock file made, not yet locked)
-// is never taken for a dead one. A port left without its lock file (Fast DDS 2.9 leaves these
-// after a listener closes) is removed when no process maps it (/proc/PID/maps); if some process's
-// maps cannot be read (another user's; in containers often PID 1), such ports are left alone unless
-// `ignore_unreadable_processes`; `fastdds shm clean` does not remove them either.
+// is never taken for a dead one. A port (with or without its lock file: Fast DDS 2.9 leaves ports
+// without one after a listener closes) is removed only when no process maps it (/proc/PID/maps):
+// a live sender keeps a dead listener's port mapped, and the next listener of that port number
+// must open the same file (Fast DDS resets a zombie port in place), else the sender writes where
+// nobody reads and the two never match. If some process's maps cannot be read (another user's; in
+// containers often PID 1), ports are left alone unless `ignore_unreadable_processes` (they are
+// reused by port number, so they do not pile up; the segments, named per participant, are removed).
 #include <chrono>
 #include <string>
 
