@@ -67,6 +67,7 @@ RoundOutcome run_round(PingChannel& ch, SampleStore& store, const RunPlan& plan,
       const std::string why = ch.not_ready();
       out.error = fmt::format("no echo answered within {:.1f} s{}", plan.handshake_timeout_ns * 1e-9,
                               why.empty() ? std::string() : " (" + why + ")");
+      out.unanswered = true;
       return out;
     }
     const std::uint64_t seq = store.size();

@@ -302,13 +302,13 @@ PingRun run_ping(const Matrix& m, const PingSettings& s, const std::atomic<bool>
   if (m.security) qos.set_security(*m.security);
   // Participants: one per transport for the ping side, one more for in-process echoes.
   std::map<std::string, std::unique_ptr<Participant>> ping_p, echo_p;
-  for (const auto& t : m.transports) {
-    ping_p[participant_key(t)] =
-        std::make_unique<Participant>(qos, t.participant_profile, m.domain, security_log(log, "ping"));
+  auto join = [&](const TransportSpec& t) {
+    const std::string key = participant_key(t);
+    ping_p[key] = std::make_unique<Participant>(qos, t.participant_profile, m.domain, security_log(log, "ping"));
     if (t.in_process)
-      echo_p[participant_key(t)] =
-          std::make_unique<Participant>(qos, t.participant_profile, m.domain, security_log(log, "echo"));
-  }
+      echo_p[key] = std::make_unique<Participant>(qos, t.participant_profile, m.domain, security_log(log, "echo"));
+  };
+  for (const auto& t : m.transports) join(t);
   const auto specs = build_cases(m, *ping_p.begin()->second, s.same_host);
 
   std::unique_ptr<lat::UdpEcho> local_udp_echo;
@@ -320,15 +320,9 @@ PingRun run_ping(const Matrix& m, const PingSettings& s, const std::atomic<bool>
   std::vector<Live> live(specs.size());
   run.results.resize(specs.size());
   const std::uint64_t capacity = s.rounds * plan.max_samples_per_round(s.flat_out_cap);
-  for (std::size_t k = 0; k < specs.size(); ++k) {
+  auto open_case = [&](std::size_t k) {
     const CaseSpec& c = specs[k];
     auto& res = run.results[k];
-    res.info = c.info;
-    if (!c.skip_reason.empty()) {
-      res.status = "skipped";
-      res.reason = c.skip_reason;
-      continue;
-    }
     try {
       live[k].store = std::make_shared<lat::SampleStore>(capacity);
       if (c.kind == CaseKind::udp) {
@@ -360,7 +354,54 @@ PingRun run_ping(const Matrix& m, const PingSettings& s, const std::atomic<bool>
       res.reason = e.what();
       live[k] = Live{};
     }
+  };
+  for (std::size_t k = 0; k < specs.size(); ++k) {
+    run.results[k].info = specs[k].info;
+    if (!specs[k].skip_reason.empty()) {
+      run.results[k].status = "skipped";
+      run.results[k].reason = specs[k].skip_reason;
+      continue;
+    }
+    open_case(k);
   }
+
+  // Fast DDS 2.9.1 can leave the authentication handshake of a pair of participants stalled for
+  // good: neither side authenticates the other and neither starts it again (measured here: about
+  // one pair in 400 under load, seen on every protection level). A secure transport whose first
+  // echo never came back, while none of its cases has been answered yet, joins again with a new
+  // participant (a new GUID, so a new handshake), at most `max_rejoins` times; the log says so.
+  constexpr int max_rejoins = 2;
+  std::map<std::string, int> rejoins;
+  std::set<std::string> answered_once;
+  auto rejoin = [&](std::size_t k, const lat::RoundOutcome& out) {
+    const TransportSpec& t = specs[k].transport;
+    const std::string key = participant_key(t);
+    if (!out.unanswered || specs[k].kind == CaseKind::udp || answered_once.count(key) != 0) return false;
+    if (!ping_p.at(key)->secure() || rejoins[key] >= max_rejoins) return false;
+    const int n = ++rejoins[key];
+    const auto counters = ping_p.at(key)->security_counters();
+    fmt::print(log,
+               "tadds latency ping: {}: no echo within {:.1f} s on a secure participant ({} remote(s) authenticated, "
+               "{} not); joining again with a new participant ({} of {}): a stalled DDS-Security handshake is not "
+               "restarted by Fast DDS 2.9\n",
+               run.results[k].info.name, plan.handshake_timeout_ns * 1e-9, counters.authenticated,
+               counters.authentication_failures, n, max_rejoins);
+    log.flush();
+    std::vector<std::size_t> on_key;
+    for (std::size_t j = 0; j < specs.size(); ++j)
+      if (live[j].channel && specs[j].kind != CaseKind::udp && participant_key(specs[j].transport) == key) {
+        on_key.push_back(j);
+        live[j] = Live{};  // endpoints before their participant
+      }
+    ping_p.erase(key);
+    echo_p.erase(key);
+    join(t);
+    for (const std::size_t j : on_key) {
+      open_case(j);
+      run.results[j].info.details["rejoins"] = n;
+    }
+    return live[k].channel != nullptr;
+  };
 
   // Rounds: every case in turn, so slow drifts of the machine hit all cases alike; in a new order
   // each round, so that no case sits in the same place (first, or after the same neighbour).
@@ -376,12 +417,16 @@ PingRun run_ping(const Matrix& m, const PingSettings& s, const std::atomic<bool>
       if (!live[k].channel || res.status != "ok") continue;
       if (cancel != nullptr && cancel->load()) break;
       lat::RoundOutcome out;
-      try {
-        out = lat::run_round(*live[k].channel, *live[k].store, plan, static_cast<std::uint16_t>(r));
-      } catch (const Error& e) {  // e.g. the sample store is full: this case fails, the others go on
-        out.ok = false;
-        out.error = e.what();
+      for (;;) {
+        try {
+          out = lat::run_round(*live[k].channel, *live[k].store, plan, static_cast<std::uint16_t>(r));
+        } catch (const Error& e) {  // e.g. the sample store is full: this case fails, the others go on
+          out = lat::RoundOutcome{};
+          out.error = e.what();
+        }
+        if (out.ok || (cancel != nullptr && cancel->load()) || !rejoin(k, out)) break;
       }
+      if (out.ok && specs[k].kind != CaseKind::udp) answered_once.insert(participant_key(specs[k].transport));
       res.rounds.push_back(out);
       if (!out.ok) {
         res.status = "failed";

@@ -277,3 +277,36 @@ TEST(SecureLatency, TheSecureCasesRunBesideTheirPlainBaseline) {
   const std::string summary = read_text(d / "out" / "summary.json");
   EXPECT_TRUE(has(summary, "\"identity\": \"latency\"")) << summary.substr(0, 2000);
 }
+
+TEST(SecureLatency, ASecureCaseWhoseEchoNeverAnsweredJoinsAgainWithANewParticipant) {
+  // The echo side comes up only after the first attempt timed out: the ping side's participant
+  // joins again (as after a stalled handshake), and the case is measured in full. Without the
+  // new participant the case fails; with no echo at all it gives up after two new ones.
+  const fs::path d = tadds::test::tmp_dir("sec_latency_rejoin");
+  const SecTopics t = tadds::test::sec_topics();
+  tadds::test::make_pki(d / "pki", t, "--latency");
+  const std::string common_args = " --transports secure-auth --types imu --baselines none --security " +
+                                  (d / "pki").string() + " --identity latency --domain " + std::to_string(domain()) +
+                                  " --topic-prefix tadds/latency/" + std::to_string(::getpid()) + "/rejoin";
+  {
+    Background ping(
+        "latency ping" + common_args + " --samples 50 --warmup 5 --quiet --no-plot --discovery-timeout-ms 3000",
+        (d / "ping.log").string());
+    std::this_thread::sleep_for(std::chrono::milliseconds(4000));
+    Background pong("latency pong" + common_args, (d / "pong.log").string());
+    EXPECT_EQ(ping.wait(std::chrono::seconds(30)), 0) << read_text(d / "ping.log");
+    pong.stop();
+    const std::string log = read_text(d / "ping.log");
+    EXPECT_TRUE(has(log, "joining again with a new participant (1 of 2)")) << log;
+    EXPECT_TRUE(
+        std::regex_search(log, std::regex(R"(\nsecure-auth/ImuSample/tadds.imu.low_latency +UDPv4 +[0-9]+ +50 +0 )")))
+        << log;
+  }
+  // No echo side at all: two new participants, then the case fails and says why.
+  const auto r = tadds_cmd("latency ping" + common_args +
+                           " --samples 10 --warmup 1 --quiet --no-plot --discovery-timeout-ms 1000");
+  EXPECT_NE(r.rc, 0) << r.out;
+  EXPECT_TRUE(has(r.out, "(2 of 2)")) << r.out;
+  EXPECT_FALSE(has(r.out, "(3 of 2)")) << r.out;
+  EXPECT_TRUE(has(r.out, "no echo answered within 1.0 s")) << r.out;
+}

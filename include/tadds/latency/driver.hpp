@@ -64,6 +64,7 @@ struct RunPlan {
 struct RoundOutcome {
   bool ok = false;
   std::string error;                 ///< why not ok (handshake timeout, cancelled, ...)
+  bool unanswered = false;           ///< no echo came back at all within the handshake timeout
   std::uint64_t first_measured = 0;  ///< measured samples are [first_measured, end)
   std::uint64_t end = 0;
   std::int64_t start_ns = 0;
