@@ -40,6 +40,7 @@
 #include "tadds/dds/publishers.hpp"
 #include "tadds/latency/report.hpp"
 #include "tadds/latency/stats.hpp"
+#include "tadds/latency/store.hpp"
 #include "tadds/sim/simulate.hpp"
 
 namespace tadds::cli {
@@ -51,6 +52,7 @@ struct PipelineOptions {
   std::string variant = "vatt";
   double duration_s = 30.0;
   double warmup_s = 3.0;
+  double spin_us = 100.0;  ///< the publisher sleeps to this long before a due time and spins the rest
   std::string out_dir;
   bool breakdown = false;
 };
@@ -101,6 +103,9 @@ class PipelineRun {
     {
       std::unique_lock<std::mutex> lk(mu_);
       cv_.wait_for(lk, std::chrono::seconds(3), [&] { return last_state_ns_ + period + delay_ns_ >= last; });
+      // A state that arrives from here on was published because the aligner was told to stop (its
+      // final estimate), not released by data: it is counted apart, not as a latency.
+      stopping_ = true;
     }
     node_.reset();
     if (o_.placement == "ipc") {
@@ -116,6 +121,10 @@ class PipelineRun {
     {
       std::lock_guard<std::mutex> lk(mu_);
       ++states_;
+      if (stopping_) {
+        ++at_stop_;
+        return;
+      }
       denoise_delay_s_ = m.denoise_delay_s();
       delay_ns_ = core::s_to_ns(m.denoise_delay_s());
       last_state_ns_ = std::max(last_state_ns_, m.stamp_ns());
@@ -189,12 +198,17 @@ class PipelineRun {
     // One thread, one wake-up per instant: the MINS solution of an instant is written first, then
     // the SIMU sample (on these 2 vCPUs a second publishing thread costs a second wake-up at the same
     // instant and made the state later, not earlier); the breakdown's "release" shows that cost.
+    // The SIMU stream ends before end_ns; the MINS solution at or after its last sample still goes:
+    // it brackets that sample, and without it the last state would wait for the stale-MINS timeout.
+    std::size_t imu_end = 0;
+    while (imu_end < imu.size() && imu[imu_end].stamp_ns < end_ns) ++imu_end;
     std::size_t i = 0, k = 0;
     core::TimeNs last = 0;
     while (!stop_requested()) {
-      const bool nav_next = i < r.mins.size() && (k >= imu.size() || r.mins[i].stamp_ns <= imu[k].stamp_ns);
-      const core::TimeNs st = nav_next ? r.mins[i].stamp_ns : (k < imu.size() ? imu[k].stamp_ns : end_ns);
-      if (st >= end_ns) break;
+      const bool nav_next = i < r.mins.size() && (k >= imu_end || r.mins[i].stamp_ns <= imu[k].stamp_ns);
+      if (!nav_next && k >= imu_end) break;
+      if (nav_next && k >= imu_end && i > 0 && r.mins[i - 1].stamp_ns >= last) break;
+      const core::TimeNs st = nav_next ? r.mins[i].stamp_ns : imu[k].stamp_ns;
       const auto due = t0 + std::chrono::nanoseconds(st);
       wait_until(due);
       if (nav_next) {
@@ -217,8 +231,12 @@ class PipelineRun {
   /// Wake at the due time, not up to the default 50 us of timer slack after it (this thread only).
   static void slack_off() { ::prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL); }
 
+  /// Sleeps to `spin_us` before `due` and spins the rest (as `tadds latency run` does): a wake-up
+  /// on these virtual CPUs comes tens of microseconds late, and that lateness would count as the
+  /// pipeline's latency.
   void wait_until(std::chrono::steady_clock::time_point due) {
-    std::this_thread::sleep_until(due);
+    const std::int64_t due_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(due.time_since_epoch()).count();
+    tadds::latency::sleep_until_ns(due_ns, static_cast<std::int64_t>(o_.spin_us * 1e3));
     const double late_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - due).count();
     std::lock_guard<std::mutex> lk(mu_);
     max_late_s_ = std::max(max_late_s_, late_s);
@@ -310,12 +328,13 @@ class PipelineRun {
 
   int report() {
     std::vector<double> v;
-    std::uint64_t n_states = 0, n_unmatched = 0;
+    std::uint64_t n_states = 0, n_unmatched = 0, n_at_stop = 0;
     {
       std::lock_guard<std::mutex> lk(mu_);
       v = lat_ns_;
       n_states = states_;
       n_unmatched = unmatched_;
+      n_at_stop = at_stop_;
     }
     if (v.empty()) {
       std::cerr << "tadds latency pipeline: no alignment state arrived after the warm-up\n";
@@ -329,9 +348,9 @@ class PipelineRun {
         o_.placement == "ipc" ? "`tadds align` process" : "in-process", o_.variant, o_.dds.profiles.participant,
         o_.duration_s - o_.warmup_s, o_.warmup_s);
     std::cout << fmt::format(
-        "  states {} (measured {}, unmatched {}), denoiser delay subtracted {:.3f} s, publisher max lateness {:.2f} "
-        "ms\n",
-        n_states, s.count, n_unmatched, denoise_delay_s_, max_late_s_ * 1e3);
+        "  states {} (measured {}, unmatched {}, published on the stop request {}), denoiser delay subtracted "
+        "{:.3f} s, publisher max lateness {:.2f} ms\n",
+        n_states, s.count, n_unmatched, n_at_stop, denoise_delay_s_, max_late_s_ * 1e3);
     std::cout << fmt::format(
         "  latency [us]: min {:.0f}  p50 {:.0f}  p90 {:.0f}  p99 {:.0f}  p99.9 {:.0f}  max {:.0f}  mean {:.0f}  stdev "
         "{:.0f}\n",
@@ -350,7 +369,9 @@ class PipelineRun {
                           {"imu_reader", o_.dds.profiles.imu_reader},
                           {"duration_s", o_.duration_s},
                           {"warmup_s", o_.warmup_s},
+                          {"spin_us", o_.spin_us},
                           {"states", n_states},
+                          {"states_published_on_stop", n_at_stop},
                           {"denoise_delay_s", denoise_delay_s_},
                           {"latency_ns", tadds::latency::to_json(s)}};
       if (o_.breakdown) j["breakdown"] = stages;
@@ -375,7 +396,8 @@ class PipelineRun {
   std::unordered_map<core::TimeNs, dds::StageTimes> stages_;
   std::string stage_path_;
   std::vector<double> lat_ns_;
-  std::uint64_t states_ = 0, unmatched_ = 0;
+  std::uint64_t states_ = 0, unmatched_ = 0, at_stop_ = 0;
+  bool stopping_ = false;
   double denoise_delay_s_ = 0.0;
   core::TimeNs delay_ns_ = 0, last_state_ns_ = 0;
   double max_late_s_ = 0.0;
@@ -400,6 +422,10 @@ void register_latency_pipeline(CLI::App& latency, Context& ctx) {
   sub->add_option("--duration", o->duration_s, "seconds of flight published at 200 Hz (at most 96)")
       ->capture_default_str();
   sub->add_option("--warmup", o->warmup_s, "seconds at the start not measured (discovery, initialisation)")
+      ->capture_default_str();
+  sub->add_option("--spin-us", o->spin_us,
+                  "the publisher sleeps to this long before each due time and spins the rest (0: sleep only)")
+      ->check(CLI::Range(0.0, 5000.0))
       ->capture_default_str();
   sub->add_option("--out", o->out_dir, "directory for pipeline_raw.csv and pipeline_summary.json");
   sub->add_flag("--breakdown", o->breakdown,

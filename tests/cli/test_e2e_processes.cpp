@@ -257,6 +257,13 @@ TEST(EndToEnd, PipelineLatencyShortRunReportsPercentiles) {
     ASSERT_EQ(c.rc, 0) << c.out;
     EXPECT_NE(c.out.find("p50"), std::string::npos) << c.out;
     EXPECT_NE(c.out.find("unmatched 0"), std::string::npos) << c.out;
+    // The aligner's final estimate, published because it was told to stop, is counted apart.
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(
+        c.out, m, std::regex(R"(states (\d+) \(measured (\d+), unmatched 0, published on the stop request (\d+)\))")))
+        << c.out;
+    EXPECT_LE(std::stoul(m[2]) + std::stoul(m[3]), std::stoul(m[1])) << c.out;
+    EXPECT_LE(std::stoul(m[3]), 1u) << c.out;
   }
 }
 
