@@ -36,6 +36,10 @@ void add_align_config_options(CLI::App& sub, AlignOptions& o) {
                  "R of the velocity and attitude matches for every station: installation (its vibration modes) or "
                  "measured (the vibration the data shows, where it exceeds them; docs/filter.md)")
       ->check(CLI::IsMember({"installation", "measured"}));
+  sub.add_option("--att-match", o.att_match,
+                 "attitude match for every station: point (the interval's last sample) or mean (the interval's "
+                 "mean: vibration at the match rate does not alias into it; docs/filter.md)")
+      ->check(CLI::IsMember({"point", "mean"}));
   sub.add_option("--output-rate", o.output_rate_hz, "Estimates per second of SIMU time (overrides the installation)")
       ->check(CLI::NonNegativeNumber);
   sub.add_option("--vel-rate", o.vel_rate_hz, "Velocity-matching rate [Hz] (overrides the installation)")
@@ -103,6 +107,7 @@ config::Installation installation_of(const AlignOptions& o) {
     if (o.model) f.model = *o.model;
     if (o.denoise) f.denoise = config::denoise_setting_from_string(*o.denoise);
     if (o.match_noise) f.match_noise_measured = *o.match_noise == "measured";
+    if (o.att_match) f.att_match_mean = *o.att_match == "mean";
     if (o.output_rate_hz) f.output_rate_hz = *o.output_rate_hz;
     if (o.vel_rate_hz) f.vel_rate_hz = *o.vel_rate_hz;
     if (o.att_rate_hz) f.att_rate_hz = *o.att_rate_hz;

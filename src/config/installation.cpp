@@ -240,13 +240,21 @@ namespace detail {
 
 namespace {
 
-const std::vector<std::string> kFilterKeys = {"model",          "denoise",
-                                              "match_noise",    "vel_rate_hz",
-                                              "att_rate_hz",    "propagation_step_s",
-                                              "output_rate_hz", "vel_gate_nis",
-                                              "att_gate_nis",   "max_consecutive_rejects",
-                                              "mins_wait_s",    "imu_max_fill_s",
-                                              "mins_max_gap_s", "convergence_arcmin",
+const std::vector<std::string> kFilterKeys = {"model",
+                                              "denoise",
+                                              "match_noise",
+                                              "att_match",
+                                              "vel_rate_hz",
+                                              "att_rate_hz",
+                                              "propagation_step_s",
+                                              "output_rate_hz",
+                                              "vel_gate_nis",
+                                              "att_gate_nis",
+                                              "max_consecutive_rejects",
+                                              "mins_wait_s",
+                                              "imu_max_fill_s",
+                                              "mins_max_gap_s",
+                                              "convergence_arcmin",
                                               "health_hold_s"};
 
 class InstallationReader {
@@ -294,6 +302,12 @@ class InstallationReader {
         r_.fail(n["match_noise"], YamlReader::join(p, "match_noise"),
                 fmt::format("match_noise '{}': one of installation, measured", m));
       f.match_noise_measured = m == "measured";
+    }
+    if (n["att_match"]) {
+      const std::string m = r_.get_string(n, p, "att_match", "");
+      if (m != "point" && m != "mean")
+        r_.fail(n["att_match"], YamlReader::join(p, "att_match"), fmt::format("att_match '{}': one of point, mean", m));
+      f.att_match_mean = m == "mean";
     }
     if (n["denoise"]) {
       try {
@@ -505,6 +519,7 @@ void emit_filter(YAML::Emitter& e, const FilterSettings& f) {
   e << YAML::Key << "model" << YAML::Value << f.model;
   if (f.denoise) e << YAML::Key << "denoise" << YAML::Value << to_string(*f.denoise);
   if (f.match_noise_measured) e << YAML::Key << "match_noise" << YAML::Value << "measured";
+  if (f.att_match_mean) e << YAML::Key << "att_match" << YAML::Value << "mean";
   e << YAML::Key << "vel_rate_hz" << YAML::Value << f.vel_rate_hz;
   e << YAML::Key << "att_rate_hz" << YAML::Value << f.att_rate_hz;
   e << YAML::Key << "propagation_step_s" << YAML::Value << f.propagation_step_s;

@@ -53,16 +53,24 @@ Vec3 lever_rate_variance(const StationSpec& s, bool flexure_in_states) {
 /// What the installation's model holds of the angle and of the velocity as the VibrationMeter
 /// sees them (above its corner): the vibration modes (in R) and the flexure (in states, or in R),
 /// per axis — what the meter measures beyond this is what the model lacks.
-Vec3 model_angle_variance_above_meter(const StationSpec& s) {
+/// Samples per attitude-match interval that the match averages (1: a point match).
+int att_mean_samples(const StationSpec& s) {
+  if (!s.filter.att_match_mean || !(s.filter.att_rate_hz > 0.0)) return 1;
+  return std::max(1, static_cast<int>(std::lround(s.rate_hz / s.filter.att_rate_hz)));
+}
+
+Vec3 model_angle_variance_above_meter(const StationSpec& s, int n) {
   const double fc = pipeline::VibrationMeter::Config{}.corner_hz;
   Vec3 v = Vec3::Zero();
   for (int ax = 0; ax < 3; ++ax) {
     for (const auto& m : s.vibration.angular) {
-      if (m.sigma[ax] > 0.0) v[ax] += GaussMarkov::resonant2(m.frequency_hz, m.damping, m.sigma[ax]).variance_above(fc);
+      if (m.sigma[ax] > 0.0)
+        v[ax] += GaussMarkov::resonant2(m.frequency_hz, m.damping, m.sigma[ax]).variance_above_mean(fc, n, s.rate_hz);
     }
     const FlexureSpec& f = s.flexure;
     if (f.angular_sigma_rad[ax] > 0.0 && f.angular_tau_s[ax] > 0.0)
-      v[ax] += GaussMarkov::critically_damped(2, f.angular_sigma_rad[ax], f.angular_tau_s[ax]).variance_above(fc);
+      v[ax] += GaussMarkov::critically_damped(2, f.angular_sigma_rad[ax], f.angular_tau_s[ax])
+                   .variance_above_mean(fc, n, s.rate_hz);
   }
   return v;
 }
@@ -84,6 +92,20 @@ Vec3 model_velocity_variance_above_meter(const StationSpec& s) {
 Vec3 angular_vibration_variance(const StationSpec& s) {
   Vec3 v = Vec3::Zero();
   for (const auto& m : s.vibration.angular) v += m.sigma.cwiseAbs2();
+  return v;
+}
+
+/// The same for the mean of n consecutive samples at the SIMU rate (the interval-mean attitude
+/// match): σ²/n² (n + 2 Σ_{j<n} (n − j) ρ(j/f_s)), ρ the mode's autocorrelation.
+Vec3 angular_vibration_mean_variance(const StationSpec& s, int n) {
+  if (n <= 1) return angular_vibration_variance(s);
+  Vec3 v = Vec3::Zero();
+  for (const auto& m : s.vibration.angular) {
+    const GaussMarkov gm = GaussMarkov::resonant2(m.frequency_hz, m.damping, 1.0);
+    double f = n;
+    for (int j = 1; j < n; ++j) f += 2.0 * (n - j) * gm.autocorrelation(j / s.rate_hz);
+    v += m.sigma.cwiseAbs2() * (f / (static_cast<double>(n) * n));
+  }
   return v;
 }
 
@@ -194,8 +216,8 @@ filter::FilterConfig filter_config(const StationSpec& s, const MinsSpec& mins, p
     c.vel_meas_sigma_a_mps[ax] = std::sqrt(rv[ax] + sq(mins.velocity_noise_mps) + sq(0.001));
   }
   c.init_vel_sigma_n_mps = Vec3::Constant(std::sqrt(c.vel_meas_sigma_a_mps.squaredNorm() / 3.0 + sq(0.01)));
-  Vec3 ra = angular_vibration_variance(s);
-  c.init_att_vib_sigma_b_rad = ra.cwiseSqrt();  // ζ_vib(0), part of φ(0) (filter/config.hpp)
+  c.init_att_vib_sigma_b_rad = angular_vibration_variance(s).cwiseSqrt();  // ζ_vib(0), part of φ(0)
+  Vec3 ra = angular_vibration_mean_variance(s, att_mean_samples(s));
   if (model == pipeline::StateModel::kVAtt18) {
     for (int ax = 0; ax < 3; ++ax) {
       const double sig = fx.angular_sigma_rad[ax];
@@ -243,7 +265,9 @@ pipeline::AlignerConfig aligner_config(const StationSpec& s, const MinsSpec& min
   a.health_hold_s = f.health_hold_s;
   a.filter = filter_config(s, mins, m.model, m.flex, f.att_rate_hz > 0.0 ? f.att_rate_hz : 20.0);
   a.match_noise_from_data = f.match_noise_measured;
-  a.declared_att_vibration_var_b_rad2 = model_angle_variance_above_meter(s);
+  a.att_match_mean = f.att_match_mean;
+  a.declared_att_vibration_var_b_rad2 = model_angle_variance_above_meter(s, 1);
+  a.declared_att_mean_vibration_var_b_rad2 = model_angle_variance_above_meter(s, att_mean_samples(s));
   a.declared_vel_vibration_var_a_mps2 = model_velocity_variance_above_meter(s);
   a.filter.vel_gate_nis = f.vel_gate_nis;
   a.filter.att_gate_nis = f.att_gate_nis;

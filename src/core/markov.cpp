@@ -138,8 +138,22 @@ GaussMarkov GaussMarkov::resonant3_accel(double freq_hz, double damping, double 
 }
 
 double GaussMarkov::variance_above(double corner_hz, int k) const {
+  return variance_above_mean(corner_hz, 1, 1.0, k);
+}
+
+double GaussMarkov::variance_above_mean(double corner_hz, int mean_samples, double fs_hz, int k) const {
   if (!(corner_hz > 0.0) || !std::isfinite(corner_hz)) throw Error("GaussMarkov: corner frequency must be > 0");
   if (k < 0 || k >= order()) throw Error("GaussMarkov: no state component " + std::to_string(k));
+  if (mean_samples < 1 || (mean_samples > 1 && !(fs_hz > 0.0 && std::isfinite(fs_hz))))
+    throw Error("GaussMarkov: a mean needs >= 1 samples and a sampling rate > 0");
+  // the mean of N samples at fs: |sin(N ω/(2 fs)) / (N sin(ω/(2 fs)))|², 1 for N = 1
+  const auto boxcar = [&](double w) {
+    if (mean_samples == 1) return 1.0;
+    const double x = w / (2.0 * fs_hz), d = static_cast<double>(mean_samples) * std::sin(x);
+    if (std::abs(d) < 1e-300) return 1.0;
+    const double r = std::sin(static_cast<double>(mean_samples) * x) / d;
+    return r * r;
+  };
   const int n = order();
   const double wc = 2.0 * units::kPi * corner_hz;
   // companion form with the noise on the last state: x_k = s^k / p(s) w, p(s) = s^n − Σ A(n−1,j) s^j
@@ -148,7 +162,7 @@ double GaussMarkov::variance_above(double corner_hz, int k) const {
     for (int j = 0; j < n; ++j) p -= a_(n - 1, j) * std::pow(std::complex<double>(0.0, w), j);
     const double u4 = std::pow(w / wc, 4);
     const double h = u4 / (1.0 + u4);
-    return q_ * std::pow(w, 2 * k) / std::norm(p) * h * h;
+    return q_ * std::pow(w, 2 * k) / std::norm(p) * h * h * boxcar(w);
   };
   // ∫ f(ω) dω = ∫ f(e^t) e^t dt on t = ln ω, composite Simpson over 12 decades around the corner
   // and the process's own time scale

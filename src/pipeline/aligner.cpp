@@ -233,6 +233,9 @@ struct Aligner::Impl {
     if (cfg.match_noise_from_data && !vib) {
       VibrationMeter::Config vc;
       vc.fs_hz = hz;
+      if (cfg.att_match_mean && cfg.att_update_hz > 0.0)
+        vc.angle_mean_samples =
+            std::clamp(static_cast<int>(std::lround(hz / cfg.att_update_hz)), 1, VibrationMeter::kMaxMean);
       vib.emplace(vc);
       declared_vel_var_b = cfg.q_ab_nominal.toRotationMatrix().cwiseAbs2() * cfg.declared_vel_vibration_var_a_mps2;
     }
@@ -501,9 +504,11 @@ struct Aligner::Impl {
         if (vib->ready()) {
           // what the data shows beyond the installation's vibration, already in R
           const Vec3 att = (vib->angle_var_rad2() - cfg.declared_att_vibration_var_b_rad2).cwiseMax(0.0);
+          const Vec3 att_r = (vib->angle_mean_var_rad2() - cfg.declared_att_mean_vibration_var_b_rad2).cwiseMax(0.0);
           const Vec3 vel = (vib->vel_var_mps2() - declared_vel_var_b).cwiseMax(0.0);
-          engine->set_extra_match_noise(att, vel);
-          // and in φ(0), δV(0): the vibration at t0 went into the initial attitude and velocity
+          engine->set_extra_match_noise(att_r, vel);
+          // and in φ(0), δV(0): the vibration at t0 (a point value) went into the initial attitude
+          // and velocity
           if (!vib_in_p0) vib_in_p0 = engine->add_initial_noise(att, vel);
         }
       }

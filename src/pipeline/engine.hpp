@@ -162,6 +162,7 @@ class Engine final : public EngineBase {
     C_an_last_ = C_an;
     C_bn_last_ = C_bn;
     C_bn0_ = C_bn;
+    att_window_.clear();
     phi_since_init_.setIdentity();
     since_init_valid_ = true;
     initialized = true;
@@ -202,7 +203,26 @@ class Engine final : public EngineBase {
     if (m == nullptr || hold_updates) return ev;
 
     bool updated = false;
+    if constexpr (filter::kHasZeta<L>) {
+      // the interval-mean match: every sample of the interval, this one included (time offsets
+      // from now are set when the match is made)
+      if (cfg_.att_match_mean && (m->validity & core::kNavValidAttitude)) {
+        filter::AttitudeMatch am;
+        am.C_bn_simu = nav_.q_bn.toRotationMatrix();
+        am.C_ab_nominal = C_ab_nom_;
+        am.C_an = m->q_an.toRotationMatrix();
+        att_window_.add(am, core::ns_to_s(s.stamp_ns));  // absolute time for now
+      }
+    }
     if ((due_vel || due_att)) flush_propagation();
+    // With the mean match, the attitude update goes first: its samples were taken about the
+    // nominal trajectory before any update of this instant.
+    if constexpr (filter::kHasZeta<L>) {
+      if (cfg_.att_match_mean && due_att) {
+        if (att_window_.count > 0) updated |= attitude_mean_update(s.stamp_ns, ev);
+        att_window_.clear();
+      }
+    }
     if (due_vel && (m->validity & kNavNeededForVelocity) != kNavNeededForVelocity) ev.vel_skipped_invalid = true;
     if (due_vel && (m->validity & kNavNeededForVelocity) == kNavNeededForVelocity) {
       const filter::VelocityMatch vm = velocity_match(*m);
@@ -215,7 +235,7 @@ class Engine final : public EngineBase {
       reset_position(*m);
     }
     if constexpr (filter::kHasZeta<L>) {
-      if (due_att && (m->validity & core::kNavValidAttitude)) {
+      if (!cfg_.att_match_mean && due_att && (m->validity & core::kNavValidAttitude)) {
         filter::AttitudeMatch am;
         am.C_bn_simu = nav_.q_bn.toRotationMatrix();
         am.C_ab_nominal = C_ab_nom_;
@@ -231,6 +251,7 @@ class Engine final : public EngineBase {
     }
     if (updated) {
       since_init_valid_ = false;
+      att_window_.clear();  // its samples lie about the trajectory before the feedback
       feedback();
       if (ekf_.check_covariance(p0_) != filter::CovarianceStatus::kOk) ev.covariance_fault = true;
     }
@@ -312,6 +333,21 @@ class Engine final : public EngineBase {
   }
 
  private:
+  /// The attitude match on the window's mean (filter::AttitudeMatchMean), at `now_ns`.
+  bool attitude_mean_update(TimeNs now_ns, StepEvents& ev) {
+    const double now_s = core::ns_to_s(now_ns);
+    for (int k = 0; k < att_window_.count; ++k)
+      att_window_.samples[static_cast<std::size_t>(k)].dt_s =
+          now_s - att_window_.samples[static_cast<std::size_t>(k)].dt_s;
+    att_window_.R = R_att_b_;
+    const Vec3 nu = att_window_.z() - att_window_.template h<L>(ekf_.x());
+    const auto H = att_window_.template H<L>(ekf_.x());
+    const Mat3 S = on_innovation ? Mat3(H * ekf_.P() * H.transpose() + att_window_.R) : Mat3::Zero();
+    const filter::UpdateOutcome o = ekf_.template update<3>(nu, H, att_window_.R, att_gate_, att_c);
+    report_s(InnovationRecord::Kind::kAttitude, now_ns, nu, S, att_c.last_nis, o);
+    return apply(o, ev);
+  }
+
   filter::VelocityMatch velocity_match(const core::NavSample& m) const {
     filter::VelocityMatch vm;
     vm.vel_simu_n_mps = nav_.vel_n_mps;
@@ -443,6 +479,7 @@ class Engine final : public EngineBase {
   Mat3 C_bn0_ = Mat3::Identity();         // C̃_bn at init
   Dyn phi_since_init_ = Dyn::Identity();  // (δV, φ) block of Φ(t, t0) while no update has happened
   bool since_init_valid_ = false;
+  filter::AttitudeMatchMean att_window_;  // the samples of the current attitude-match interval
 };
 
 std::unique_ptr<EngineBase> make_engine_v15(const AlignerConfig& cfg);

@@ -11,11 +11,13 @@ namespace tadds::pipeline {
 
 VibrationMeter::VibrationMeter(const Config& c) : cfg_(c) {
   if (!(c.fs_hz > 0.0) || !(c.corner_hz > 0.0 && c.corner_hz < 0.5 * c.fs_hz) || !(c.memory_s > 0.0) ||
-      !(c.settle_s >= 0.0) || !(c.min_mean_s > 0.0))
+      !(c.settle_s >= 0.0) || !(c.min_mean_s > 0.0) || c.angle_mean_samples < 1 || c.angle_mean_samples > kMaxMean)
     throw Error(
-        "vibration meter: need fs_hz > 0, 0 < corner_hz < fs/2, memory_s > 0, settle_s >= 0, min_mean_s > 0 (got " +
-        std::to_string(c.fs_hz) + ", " + std::to_string(c.corner_hz) + ", " + std::to_string(c.memory_s) + ", " +
-        std::to_string(c.settle_s) + ", " + std::to_string(c.min_mean_s) + ")");
+        "vibration meter: need fs_hz > 0, 0 < corner_hz < fs/2, memory_s > 0, settle_s >= 0, min_mean_s > 0, "
+        "1 <= angle_mean_samples <= " +
+        std::to_string(kMaxMean) + " (got " + std::to_string(c.fs_hz) + ", " + std::to_string(c.corner_hz) + ", " +
+        std::to_string(c.memory_s) + ", " + std::to_string(c.settle_s) + ", " + std::to_string(c.min_mean_s) + ", " +
+        std::to_string(c.angle_mean_samples) + ")");
   dt_ = 1.0 / c.fs_hz;
   const double k = std::tan(units::kPi * c.corner_hz / c.fs_hz);
   n0_ = 1.0 / (1.0 + std::sqrt(2.0) * k + k * k);
@@ -49,9 +51,22 @@ void VibrationMeter::push(const core::ImuIncrement& s) {
   if (settled) ++n_mean_;
   // the mean of the samples since settling until the memory is full, then exponential
   const double alpha = settled ? std::max(1.0 / static_cast<double>(n_mean_), dt_ / cfg_.memory_s) : 0.0;
+  const int n = cfg_.angle_mean_samples;
   for (int a = 0; a < 3; ++a) {
     const double ya = step(ch_[a], s.dtheta_b_rad[a]);
     const double yv = step(ch_[3 + a], s.dv_b_mps[a]);
+    if (n > 1) {  // the mean of the last n high-passed angles (a running sum, re-summed each lap)
+      Mean& m = mean_[a];
+      m.sum += ya - m.ring[m.at];
+      m.ring[m.at] = ya;
+      if (++m.at == n) {
+        m.at = 0;
+        m.sum = 0.0;
+        for (int i = 0; i < n; ++i) m.sum += m.ring[i];
+      }
+      const double mean = m.sum / n;
+      var_angle_mean_[a] += alpha * (mean * mean - var_angle_mean_[a]);
+    }
     var_angle_[a] += alpha * (ya * ya - var_angle_[a]);
     var_vel_[a] += alpha * (yv * yv - var_vel_[a]);
   }
@@ -59,7 +74,9 @@ void VibrationMeter::push(const core::ImuIncrement& s) {
 
 void VibrationMeter::reset() {
   for (Channel& c : ch_) c = Channel{};
+  for (Mean& m : mean_) m = Mean{};
   var_angle_.setZero();
+  var_angle_mean_.setZero();
   var_vel_.setZero();
   n_ = n_mean_ = 0;
 }

@@ -25,6 +25,7 @@ config::StationSpec station_of(const MonteCarloConfig& cfg, const VariantSpec& v
   st.filter.model = v.model;
   if (v.denoise) st.filter.denoise = v.denoise;
   if (v.match_noise_measured) st.filter.match_noise_measured = *v.match_noise_measured;
+  if (v.att_match_mean) st.filter.att_match_mean = *v.att_match_mean;
   if (cfg.settings) cfg.settings(st.filter);
   return st;
 }
@@ -137,10 +138,12 @@ VariantSpec variant_spec(const std::string& name) {
       }
     } else if (key == "match_noise" && (value == "installation" || value == "measured")) {
       v.match_noise_measured = value == "measured";
+    } else if (key == "att_match" && (value == "point" || value == "mean")) {
+      v.att_match_mean = value == "mean";
     } else {
       throw Error("variant '" + name +
-                  "': after the model only +denoise=off|on|auto and "
-                  "+match_noise=installation|measured are accepted");
+                  "': after the model only +denoise=off|on|auto, "
+                  "+match_noise=installation|measured and +att_match=point|mean are accepted");
     }
     at = next;
   }

@@ -129,6 +129,17 @@ TEST(Installation, MatchNoiseIsInstallationOrMeasured) {
             "test.yaml:11:27: stations[0].filter.match_noise: match_noise 'guessed': one of installation, measured");
 }
 
+TEST(Installation, AttitudeMatchIsPointOrMean) {
+  EXPECT_FALSE(parse_installation(kMinimal, "t.yaml").stations[0].filter.att_match_mean);
+  const Installation a = parse_installation(
+      with("structure: {model: rigid}", "structure: {model: rigid}\n    filter: {att_match: mean}"), "t.yaml");
+  EXPECT_TRUE(a.stations[0].filter.att_match_mean);
+  EXPECT_TRUE(parse_installation(installation_to_yaml(a), "t.yaml").stations[0].filter.att_match_mean);
+  EXPECT_TRUE(config::aligner_config(a, 3).att_match_mean);
+  EXPECT_EQ(error_of(with("{model: rigid}", "{model: rigid}\n    filter: {att_match: average}")),
+            "test.yaml:11:25: stations[0].filter.att_match: att_match 'average': one of point, mean");
+}
+
 TEST(Installation, BadInputNamesFileLineAndKey) {
   EXPECT_EQ(error_of(kMinimal), "");
   EXPECT_EQ(error_of(with("rate_hz: 100", "rate_hz: 100\n    colour: red")),

@@ -143,6 +143,33 @@ TEST(Tuning, MeasurementNoiseFromFlexureVibrationAndMins) {
   EXPECT_NEAR(cm.init_att_extra_sigma_n_rad.x(), units::arcmin(std::sqrt(1.0 + 4.0 + 0.01)), 1e-12);
 }
 
+TEST(Tuning, TheIntervalMeanMatchGetsTheVarianceOfTheMeanOfEachMode) {
+  // R_att's vibration part: per mode σ²/N² (N + 2 Σ_{j<N} (N − j) ρ(j/f_s)), N = f_s / f_att; the
+  // meter's declared share is the mean's above its corner. φ(0) keeps the point variance.
+  StationSpec s = default_station();
+  s.filter.att_match_mean = true;
+  const filter::FilterConfig point = tune(StateModel::kVAtt21);
+  const filter::FilterConfig mean = tune(StateModel::kVAtt21, FlexModel::kGaussMarkov, s);
+  const int n = static_cast<int>(std::lround(s.rate_hz / s.filter.att_rate_hz));
+  double vib2 = 0.0;
+  for (const auto& m : s.vibration.angular) {
+    const core::GaussMarkov gm = core::GaussMarkov::resonant2(m.frequency_hz, m.damping, 1.0);
+    double f = n;
+    for (int j = 1; j < n; ++j) f += 2.0 * (n - j) * gm.autocorrelation(j / s.rate_hz);
+    vib2 += m.sigma.x() * m.sigma.x() * f / (n * n);
+  }
+  const double floor2 = std::pow(2.0 * units::kArcsecToRad, 2);
+  EXPECT_NEAR(mean.att_meas_sigma_b_rad.x(), std::sqrt(vib2 + floor2), 1e-12);
+  EXPECT_LT(mean.att_meas_sigma_b_rad.x(), point.att_meas_sigma_b_rad.x());
+  EXPECT_EQ(mean.init_att_vib_sigma_b_rad, point.init_att_vib_sigma_b_rad);
+  const pipeline::AlignerConfig a = aligner_config(s, MinsSpec{});
+  EXPECT_TRUE(a.att_match_mean);
+  EXPECT_LT(a.declared_att_mean_vibration_var_b_rad2.x(), a.declared_att_vibration_var_b_rad2.x());
+  s.filter.att_match_mean = false;
+  const pipeline::AlignerConfig p = aligner_config(s, MinsSpec{});
+  EXPECT_EQ(p.declared_att_mean_vibration_var_b_rad2, p.declared_att_vibration_var_b_rad2);
+}
+
 TEST(Tuning, AlignerConfigCarriesTheStationAndItsFilterSettings) {
   Installation inst = default_installation();
   StationSpec& st = inst.stations[0];

@@ -158,7 +158,59 @@ void check_attitude() {
   EXPECT_LT(d, 3.0 * 0.5 * kDegToRad);
 }
 
+/// The interval mean: N samples over 45 ms of a turning aircraft whose SIMU attitude error φ is
+/// constant and whose flexure moves at ζ̇_f (linearly, as the layouts with a rate state model it).
+/// z̄ from the data equals h̄ of the state at the interval's end for those layouts (for the others,
+/// whose flexure has no rate, when ζ̇_f = 0), and H̄ is the numerical Jacobian of h̄.
+template <class L>
+void check_attitude_mean() {
+  std::mt19937_64 rng(33);
+  for (double err_deg : {0.01, 1.0, 3.0}) {
+    for (int i = 0; i < 20; ++i) {
+      const Scene s0 = random_scene(rng, err_deg);
+      const Vec3 turn = rnd(rng, 0.5), zeta_rate = kHasFlexRate<L> ? rnd(rng, 0.05 * kDegToRad) : Vec3::Zero();
+      const int n = 10;
+      AttitudeMatchMean mean;
+      for (int k = 0; k < n; ++k) {
+        const double dt = 0.005 * (n - 1 - k);  // now − t_k
+        Scene sk = s0;
+        sk.C_bn = rotvec_to_dcm(-turn * dt) * s0.C_bn;  // the attitude dt before now
+        sk.zeta_f = s0.zeta_f - dt * zeta_rate;
+        // one nominal mounting C̃_ab; the true one exp([(ζ_s + ζ_f,k)×]) C̃_ab moves with the flexure
+        const Mat3 C_ab_nom = rotvec_to_dcm(-(s0.zeta_s + s0.zeta_f)) * s0.C_ab;
+        sk.C_ab = rotvec_to_dcm(s0.zeta_s + sk.zeta_f) * C_ab_nom;
+        sk.C_an = sk.C_bn * sk.C_ab;
+        AttitudeMatch m;
+        m.C_bn_simu = rotvec_to_dcm(-s0.phi) * sk.C_bn;
+        m.C_ab_nominal = C_ab_nom;
+        m.C_an = sk.C_an;
+        ASSERT_TRUE(mean.add(m, dt));
+      }
+      StateVec<L> x = true_state<L>(s0);
+      if constexpr (kHasFlexRate<L>) x.template segment<3>(L::kZetaFlexRate) = zeta_rate;
+      EXPECT_LT((mean.z() - mean.h<L>(x)).norm(), 1e-9 * std::max(1.0, err_deg)) << err_deg;
+      const auto hn = numerical_jacobian<L>([&](const StateVec<L>& xx) { return mean.h<L>(xx); }, x);
+      EXPECT_LT((mean.H<L>(x) - hn).norm(), 1e-8) << err_deg;
+    }
+  }
+  // one sample: the point match taken to the SIMU axes
+  const Scene s = random_scene(rng, 1.0);
+  const AttitudeMatch m = attitude_match(s);
+  AttitudeMatchMean one;
+  one.add(m, 0.0);
+  const StateVec<L> x = true_state<L>(s);
+  EXPECT_LT((one.z() - m.C_bn_simu.transpose() * m.z()).norm(), 1e-15);
+  EXPECT_LT((one.H<L>(x) - m.C_bn_simu.transpose() * m.H<L>(x)).norm(), 1e-15);
+}
+
 }  // namespace
+
+TEST(AttitudeMatchMean, ZEqualsHOfTrueErrorAndHIsItsJacobian) {
+  check_attitude_mean<LayoutVAtt>();
+  check_attitude_mean<LayoutVAtt18>();
+  check_attitude_mean<LayoutVAtt24>();
+  check_attitude_mean<LayoutVAtt30>();
+}
 
 TEST(VelocityMatch, ZEqualsHOfTrueErrorAndHIsItsJacobian) {
   check_velocity<LayoutV>();

@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <random>
+#include <tuple>
+#include <utility>
 
 #include "tadds/core/error.hpp"
 #include "tadds/core/markov.hpp"
@@ -156,4 +158,65 @@ TEST(GaussMarkovVarianceAbove, AllOfItFarAboveTheCornerTheFlatPartBelowItRemoved
   EXPECT_LT(mode.variance_above(500.0) / mode.p_inf()(0, 0), 1e-6);
   EXPECT_THROW(flex.variance_above(0.0), Error);
   EXPECT_THROW(flex.variance_above(2.0, 2), Error);
+}
+
+TEST(VibrationMeter, TheMeanOfAMatchIntervalIsReadAtTheVarianceOfThatMean) {
+  // With angle_mean_samples = N the meter also reads the variance of the mean of N consecutive
+  // angles (the interval-mean attitude match), which GaussMarkov::variance_above_mean predicts;
+  // a mode at the match rate (20 Hz, N = 10 at 200 Hz) all but vanishes from that mean.
+  for (const auto& [f_hz, damping] : {std::pair<double, double>{8.0, 0.1}, {20.0, 0.05}}) {
+    const core::GaussMarkov gm = core::GaussMarkov::resonant2(f_hz, damping, units::arcmin(2.0));
+    const core::GaussMarkov::Discrete d = gm.discretize(1.0 / kFs);
+    std::mt19937_64 rng(11);
+    std::normal_distribution<double> n01;
+    Eigen::VectorXd s = gm.stationary_sqrt() * Eigen::Vector2d(n01(rng), n01(rng));
+    VibrationMeter::Config cfg;
+    cfg.angle_mean_samples = 10;
+    VibrationMeter m(cfg);
+    double point = 0.0, mean = 0.0;
+    int count = 0;
+    for (int k = 0; k < static_cast<int>(600.0 * kFs); ++k) {
+      const Eigen::VectorXd next = d.phi * s + d.l * Eigen::Vector2d(n01(rng), n01(rng));
+      core::ImuIncrement inc;
+      inc.dt_s = 1.0 / kFs;
+      inc.dtheta_b_rad.x() = next(0) - s(0);
+      m.push(inc);
+      s = next;
+      if (m.ready() && k % 200 == 0) {
+        point += m.angle_var_rad2().x();
+        mean += m.angle_mean_var_rad2().x();
+        ++count;
+      }
+    }
+    const double want_point = gm.variance_above(2.0), want_mean = gm.variance_above_mean(2.0, 10, kFs);
+    EXPECT_NEAR(point / count / want_point, 1.0, 0.08) << f_hz;
+    EXPECT_NEAR(mean / count / want_mean, 1.0, 0.10) << f_hz;
+    if (f_hz == 20.0) {
+      EXPECT_LT(want_mean, 0.05 * want_point);
+    } else {
+      EXPECT_GT(want_mean, 0.3 * want_point);
+    }
+  }
+  VibrationMeter::Config bad;
+  bad.angle_mean_samples = 0;
+  EXPECT_THROW(VibrationMeter{bad}, Error);
+  bad.angle_mean_samples = VibrationMeter::kMaxMean + 1;
+  EXPECT_THROW(VibrationMeter{bad}, Error);
+}
+
+TEST(GaussMarkovVarianceAbove, TheMeanOfNSamplesAgreesWithItsAutocorrelationSum) {
+  // Frequency domain (variance_above_mean, a corner far below the mode) against time domain:
+  // Var(mean of N) = σ²/N² (N + 2 Σ_{j<N} (N − j) ρ(j/f_s)).
+  for (const auto& [f_hz, damping, n] :
+       {std::tuple<double, double, int>{8.0, 0.1, 10}, {20.0, 0.05, 10}, {3.0, 0.2, 4}}) {
+    const core::GaussMarkov gm = core::GaussMarkov::resonant2(f_hz, damping, 1.0);
+    double f = n;
+    for (int j = 1; j < n; ++j) f += 2.0 * (n - j) * gm.autocorrelation(j / kFs);
+    const double time_domain = f / (static_cast<double>(n) * n);
+    EXPECT_NEAR(gm.variance_above_mean(0.01, n, kFs) / time_domain, 1.0, 0.01) << f_hz;
+  }
+  const core::GaussMarkov gm = core::GaussMarkov::resonant2(8.0, 0.1, 1.0);
+  EXPECT_DOUBLE_EQ(gm.variance_above_mean(2.0, 1, kFs), gm.variance_above(2.0));
+  EXPECT_THROW(gm.variance_above_mean(2.0, 0, kFs), Error);
+  EXPECT_THROW(gm.variance_above_mean(2.0, 10, 0.0), Error);
 }

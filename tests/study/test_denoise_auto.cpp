@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <unistd.h>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <string>
 
@@ -50,10 +52,11 @@ struct Cell {
 };
 
 Cell run_cell(const sim::Scenario& sc,
-              std::vector<std::string> variants = {"vatt+denoise=off", "vatt+denoise=on", "vatt+denoise=auto"}) {
+              std::vector<std::string> variants = {"vatt+denoise=off", "vatt+denoise=on", "vatt+denoise=auto"},
+              int runs = 6) {
   MonteCarloConfig c;
   c.scenario = sc;
-  c.runs = 6;
+  c.runs = runs;
   for (const std::string& v : variants) c.variants.push_back(variant_spec(v));
   return {run_monte_carlo(c)};
 }
@@ -146,4 +149,46 @@ TEST(MatchNoise, TheVibrationAtTheStartIsInTheInitialAttitudeUncertainty) {
 TEST(MatchNoise, MeasuredPutsTheVibrationAtTheStartIntoTheInitialUncertaintyToo) {
   // The installation states no vibration; the meter finds it and adds it, propagated from t0.
   expect_honest(run_cell(angular_motion_cell(false), {"vatt+match_noise=measured"}), 0);
+}
+
+namespace {
+
+/// The rigid wing with an angular motion mode at the attitude-matching rate (20 Hz, damping 0.05,
+/// `sigma_arcmin` per axis), undeclared by the installation.
+sim::Scenario match_rate_motion_cell(double sigma_arcmin) {
+  const std::string base = ::testing::TempDir() + "/tadds_alias_" + std::to_string(::getpid());
+  std::ofstream(base + ".yaml") << "name: cell\ninstallation: " << TADDS_SOURCE_DIR
+                                << "/examples/aircraft/paper_pylon_rigid.yaml\n"
+                                << "truth:\n  - sensor_id: 1\n    misalignment_deg: [0.5, 1.0, 1.0]\n"
+                                << "    structure: {model: rigid, vibration: {angular: [{frequency_hz: 20.0, "
+                                   "damping: 0.05, sigma_arcmin: "
+                                << sigma_arcmin << "}], linear: []}}\n";
+  sim::Scenario sc = sim::load_scenario(base + ".yaml");
+  std::remove((base + ".yaml").c_str());
+  return sc;
+}
+
+}  // namespace
+
+TEST(MatchNoise, TheIntervalMeanMatchDoesNotAliasAVibrationAtTheMatchRate) {
+  // Sampled at 20 Hz, a 20 Hz mode's angle is nearly the same at every match instant: a slowly
+  // wandering bias that white R cannot describe, so the point match is overconfident in ζ_stat
+  // however R is measured. The interval's mean has its zeros at 20 Hz and its multiples.
+  const Cell cell = run_cell(match_rate_motion_cell(2.0),
+                             {"vatt+match_noise=measured", "vatt+match_noise=measured+att_match=mean"}, 16);
+  const std::size_t end = cell.r.runs[0][0].t_s.size() - 1;
+  const AxisStats point = stats_at(cell.r, 0, Quantity::kZetaStat, end);
+  const AxisStats mean = stats_at(cell.r, 1, Quantity::kZetaStat, end);
+  double worst_point = 0.0, worst_mean = 0.0;
+  for (int a = 0; a < 3; ++a) {
+    worst_point = std::max(worst_point, point.rms[a] / point.sigma[a]);
+    worst_mean = std::max(worst_mean, mean.rms[a] / mean.sigma[a]);
+    std::printf("axis %d: point RMS %.3f' sigma %.3f'   mean RMS %.3f' sigma %.3f'\n", a,
+                point.rms[a] / units::arcmin(1), point.sigma[a] / units::arcmin(1), mean.rms[a] / units::arcmin(1),
+                mean.sigma[a] / units::arcmin(1));
+  }
+  // 16 runs: an RMS within about ±18 % (1σ)
+  EXPECT_GT(worst_point, 1.5);
+  EXPECT_LT(worst_mean, 1.4);
+  EXPECT_LT(mean.rms.norm(), 0.6 * point.rms.norm());  // and more accurate
 }

@@ -9,6 +9,7 @@
 #include "tadds/core/units.hpp"
 #include "tadds/sim/scenario.hpp"
 #include "tadds/study/montecarlo.hpp"
+#include "test_util.hpp"
 
 using namespace tadds;
 using namespace tadds::study;
@@ -281,4 +282,9 @@ TEST(MonteCarlo, BadConfigurationIsAnError) {
   EXPECT_EQ(m.denoise, config::DenoiseSetting::kOn);
   EXPECT_EQ(m.match_noise_measured, true);
   EXPECT_THROW(variant_spec("vatt+match_noise=guessed"), Error);
+  EXPECT_FALSE(m.att_match_mean.has_value());
+  EXPECT_EQ(variant_spec("vatt+att_match=mean").att_match_mean, true);
+  EXPECT_EQ(variant_spec("vatt+att_match=point").att_match_mean, false);
+  EXPECT_NE(tadds::test::error_of([] { variant_spec("vatt+att_match=average"); }).find("+att_match=point|mean"),
+            std::string::npos);
 }

@@ -79,6 +79,9 @@ DenoiseSetting denoise_setting_from_string(const std::string& s);
 struct FilterSettings {
   std::string model = "vatt30";           ///< the most accurate consistent model (docs/results.md)
   std::optional<DenoiseSetting> denoise;  ///< wavelet denoising of the SIMU data; nullopt: the model's own choice
+  /// `att_match: mean`: the attitude match compares the SIMU and MINS attitudes averaged over the
+  /// match interval (every SIMU sample of it) instead of at its last sample (`point`).
+  bool att_match_mean = false;
   bool match_noise_measured = false;  ///< `match_noise: measured`: R follows the data's vibration (else `installation`)
   double vel_rate_hz = 5.0;           ///< velocity-matching rate (0: off)
   double att_rate_hz = 20.0;          ///< attitude-matching rate (0: off; V has none)

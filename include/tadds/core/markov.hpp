@@ -46,6 +46,9 @@ class GaussMarkov {
   /// S_k(ω) = q ω^{2k} / |p(iω)|² (p the characteristic polynomial), integrated numerically
   /// (relative error < 1e-6).
   double variance_above(double corner_hz, int k = 0) const;
+  /// The same for the mean of `mean_samples` consecutive samples at `fs_hz` (the high-passed x
+  /// averaged over a match interval): |H|² times |sin(Nω/2f_s) / (N sin(ω/2f_s))|².
+  double variance_above_mean(double corner_hz, int mean_samples, double fs_hz, int k = 0) const;
   /// Smallest lag at which R(τ)/R(0) = 1/e (throws if there is none within 1000 / |a_0|^(1/n)).
   double correlation_time_s() const;
   /// β·τ_c of (s + β)^n: 1, 2.1462, 2.9046 for n = 1, 2, 3 (computed, not tabulated).

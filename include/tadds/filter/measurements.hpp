@@ -21,6 +21,8 @@
 // At φ = 0, ζ = 0 this is the paper's H_att = [0 I 0 0 C̃_bn C̃_bn 0]; the exact form matters
 // once ζ reaches a degree (a 1° ζ changes H_φ by ~1 %).
 
+#include <array>
+
 #include "tadds/core/rotations.hpp"
 #include "tadds/filter/layout.hpp"
 #include "tadds/filter/so3.hpp"
@@ -106,6 +108,67 @@ struct AttitudeMatch {
     j.template block<3, 3>(0, L::kZetaStat) = hz;
     if constexpr (kHasFlex<L>) j.template block<3, 3>(0, L::kZetaFlex) = hz;
     return j;
+  }
+};
+
+// Attitude matching on the mean of a match interval (the samples k = 1..N since the last match,
+// the last one now). Each sample's rotation vector z_k (n axes) is taken to the SIMU axes of its
+// own instant, where the mounting is constant, and averaged:
+//   z̄ = (1/N) Σ C̃_bnₖᵀ z_k,   h̄(x) = (1/N) Σ C̃_bnₖᵀ h_k(x_k),   H̄ = (1/N) Σ C̃_bnₖᵀ H_k(x_k) ∂x_k/∂x
+// with x_k the state at sample k from the state x now: the same, except the flexure of a layout with
+// its rate, ζ_f,k = ζ_f − Δt_k ζ̇_f (Δt_k = now − t_k; first order, Δt_k ≤ the interval). A
+// vibration of the SIMU at the match rate f_a or a multiple averages out (the mean's response has
+// its zeros there) instead of aliasing into a constant; R is the variance of the mean, SIMU axes.
+struct AttitudeMatchMean {
+  static constexpr int kMaxSamples = 256;
+  struct Sample {
+    AttitudeMatch m;    // its C_bn_simu, C_ab_nominal and C_an (R unused)
+    double dt_s = 0.0;  // now − t_k [s]
+  };
+  std::array<Sample, kMaxSamples> samples{};
+  int count = 0;
+  core::Mat3 R = core::Mat3::Identity();  ///< variance of the mean, SIMU axes [rad²]
+
+  bool add(const AttitudeMatch& m, double dt_s) {
+    if (count >= kMaxSamples) return false;
+    samples[static_cast<std::size_t>(count++)] = Sample{m, dt_s};
+    return true;
+  }
+  void clear() { count = 0; }
+
+  core::Vec3 z() const {
+    core::Vec3 s = core::Vec3::Zero();
+    for (int k = 0; k < count; ++k) s += samples[k].m.C_bn_simu.transpose() * samples[k].m.z();
+    return s / count;
+  }
+
+  template <class L>
+  StateVec<L> at_sample(const StateVec<L>& x, double dt_s) const {
+    StateVec<L> xk = x;
+    if constexpr (kHasFlexRate<L>)
+      xk.template segment<3>(L::kZetaFlex) -= dt_s * x.template segment<3>(L::kZetaFlexRate);
+    return xk;
+  }
+
+  template <class L>
+  core::Vec3 h(const StateVec<L>& x) const {
+    core::Vec3 s = core::Vec3::Zero();
+    for (int k = 0; k < count; ++k)
+      s += samples[k].m.C_bn_simu.transpose() * samples[k].m.template h<L>(at_sample<L>(x, samples[k].dt_s));
+    return s / count;
+  }
+
+  template <class L>
+  MeasJac<L, 3> H(const StateVec<L>& x) const {
+    MeasJac<L, 3> j = MeasJac<L, 3>::Zero();
+    for (int k = 0; k < count; ++k) {
+      const Sample& sk = samples[k];
+      MeasJac<L, 3> jk = sk.m.C_bn_simu.transpose() * sk.m.template H<L>(at_sample<L>(x, sk.dt_s));
+      if constexpr (kHasFlexRate<L>)
+        jk.template block<3, 3>(0, L::kZetaFlexRate) -= sk.dt_s * jk.template block<3, 3>(0, L::kZetaFlex);
+      j += jk;
+    }
+    return j / count;
   }
 };
 

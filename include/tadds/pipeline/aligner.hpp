@@ -91,7 +91,13 @@ struct AlignerConfig {
   /// exceeds what the installation's model already holds there (the `declared_*` terms: its
   /// vibration modes, in `filter`'s R, and its flexure, in states or R, as the meter sees them).
   bool match_noise_from_data = false;
+  /// The attitude match on the mean of the match interval's samples (SIMU axes) instead of its last
+  /// sample: a vibration at the match rate or its multiples averages out instead of aliasing to a
+  /// bias, and R (`filter.att_meas_sigma_b_rad`, the meter) is the variance of that mean.
+  bool att_match_mean = false;
   core::Vec3 declared_att_vibration_var_b_rad2 = core::Vec3::Zero();  ///< angle above the corner [rad²]
+  /// The same for the mean of a match interval's samples (= the above without att_match_mean).
+  core::Vec3 declared_att_mean_vibration_var_b_rad2 = core::Vec3::Zero();
   core::Vec3 declared_vel_vibration_var_a_mps2 = core::Vec3::Zero();  ///< velocity above the corner [m²/s²]
 
   double vel_update_hz = 1.0;       ///< velocity-matching rate (0: off)

@@ -30,13 +30,20 @@ class VibrationMeter {
     double memory_s = 5.0;    ///< of the exponential mean
     double settle_s = 1.0;    ///< the high-pass's start-up, not counted
     double min_mean_s = 1.0;  ///< then ready after this much of the mean
+    /// The angle's variance is that of the mean of this many consecutive samples (the attitude
+    /// match on an interval's mean: the samples of one match interval); 1: of each sample.
+    int angle_mean_samples = 1;
   };
+  static constexpr int kMaxMean = 256;
   explicit VibrationMeter(const Config& c);
   void push(const core::ImuIncrement& s);
   void reset();
   bool ready() const { return static_cast<double>(n_mean_) * dt_ >= cfg_.min_mean_s; }
   /// Variance of the angle above f_c [rad²] and of the velocity [m²/s²], per SIMU axis.
   const core::Vec3& angle_var_rad2() const { return var_angle_; }
+  /// Variance of the mean of angle_mean_samples consecutive angles above f_c [rad²] (= the
+  /// angle's with 1).
+  const core::Vec3& angle_mean_var_rad2() const { return cfg_.angle_mean_samples > 1 ? var_angle_mean_ : var_angle_; }
   const core::Vec3& vel_var_mps2() const { return var_vel_; }
 
  private:
@@ -50,10 +57,17 @@ class VibrationMeter {
   double section(Section& f, double x) const;
   double step(Channel& c, double increment) const;
 
+  struct Mean {
+    double ring[kMaxMean] = {};
+    double sum = 0.0;
+    int at = 0;
+  };
+
   Config cfg_;
+  Mean mean_[3];
   double dt_ = 0.0, n0_ = 0.0, a1_ = 0.0, a2_ = 0.0;
   Channel ch_[6];
-  core::Vec3 var_angle_ = core::Vec3::Zero(), var_vel_ = core::Vec3::Zero();
+  core::Vec3 var_angle_ = core::Vec3::Zero(), var_vel_ = core::Vec3::Zero(), var_angle_mean_ = core::Vec3::Zero();
   std::uint64_t n_ = 0, n_mean_ = 0;
 };
 

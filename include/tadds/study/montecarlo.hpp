@@ -35,12 +35,13 @@ struct VariantSpec {
   std::string name;                               ///< label in tables, files and plots: MODEL[+KEY=VALUE...]
   std::string model;                              ///< the filter model (config::model_choices())
   std::optional<config::DenoiseSetting> denoise;  ///< wavelet denoising (default: the model's own choice)
-  std::optional<bool> match_noise_measured;       ///< match noise from the data (default: the installation's)
+  std::optional<bool> att_match_mean;        ///< attitude match on the interval's mean (default: the installation's)
+  std::optional<bool> match_noise_measured;  ///< match noise from the data (default: the installation's)
 };
-/// "MODEL", then optionally "+denoise=off|on|auto" and "+match_noise=installation|measured" (the
-/// installation's filter.model, filter.denoise and filter.match_noise; the options --variant,
-/// --denoise and --match-noise of `tadds align`). Throws tadds::Error listing the model names
-/// for an unknown one, or naming the bad setting.
+/// "MODEL", then optionally "+denoise=off|on|auto", "+match_noise=installation|measured" and
+/// "+att_match=point|mean" (the installation's filter.model, filter.denoise, filter.match_noise and
+/// filter.att_match; the options --variant, --denoise, --match-noise and --att-match of `tadds align`). Throws
+/// tadds::Error listing the model names for an unknown one, or naming the bad setting.
 VariantSpec variant_spec(const std::string& name);
 
 /// The paper's matching rates: velocity at 1 Hz, attitude at 20 Hz, propagation every SIMU sample.
