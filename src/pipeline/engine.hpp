@@ -204,14 +204,13 @@ class Engine final : public EngineBase {
 
     bool updated = false;
     if constexpr (filter::kHasZeta<L>) {
-      // the interval-mean match: every sample of the interval, this one included (time offsets
-      // from now are set when the match is made)
+      // the interval-mean match: every sample of the interval, this one included
       if (cfg_.att_match_mean && (m->validity & core::kNavValidAttitude)) {
         filter::AttitudeMatch am;
         am.C_bn_simu = nav_.q_bn.toRotationMatrix();
         am.C_ab_nominal = C_ab_nom_;
         am.C_an = m->q_an.toRotationMatrix();
-        att_window_.add(am, core::ns_to_s(s.stamp_ns));  // absolute time for now
+        att_window_.add(am, core::ns_to_s(s.stamp_ns));
       }
     }
     if ((due_vel || due_att)) flush_propagation();
@@ -335,10 +334,7 @@ class Engine final : public EngineBase {
  private:
   /// The attitude match on the window's mean (filter::AttitudeMatchMean), at `now_ns`.
   bool attitude_mean_update(TimeNs now_ns, StepEvents& ev) {
-    const double now_s = core::ns_to_s(now_ns);
-    for (int k = 0; k < att_window_.count; ++k)
-      att_window_.samples[static_cast<std::size_t>(k)].dt_s =
-          now_s - att_window_.samples[static_cast<std::size_t>(k)].dt_s;
+    att_window_.now_s = core::ns_to_s(now_ns);
     att_window_.R = R_att_b_;
     const Vec3 nu = att_window_.z() - att_window_.template h<L>(ekf_.x());
     const auto H = att_window_.template H<L>(ekf_.x());

@@ -184,7 +184,7 @@ void check_attitude_mean() {
         m.C_bn_simu = rotvec_to_dcm(-s0.phi) * sk.C_bn;
         m.C_ab_nominal = C_ab_nom;
         m.C_an = sk.C_an;
-        ASSERT_TRUE(mean.add(m, dt));
+        ASSERT_TRUE(mean.add(m, -dt));  // now = 0
       }
       StateVec<L> x = true_state<L>(s0);
       if constexpr (kHasFlexRate<L>) x.template segment<3>(L::kZetaFlexRate) = zeta_rate;

@@ -122,16 +122,17 @@ struct AttitudeMatch {
 struct AttitudeMatchMean {
   static constexpr int kMaxSamples = 256;
   struct Sample {
-    AttitudeMatch m;    // its C_bn_simu, C_ab_nominal and C_an (R unused)
-    double dt_s = 0.0;  // now − t_k [s]
+    AttitudeMatch m;   // its C_bn_simu, C_ab_nominal and C_an (R unused)
+    double t_s = 0.0;  // its time [s]
   };
   std::array<Sample, kMaxSamples> samples{};
   int count = 0;
+  double now_s = 0.0;                     ///< the time of the match, where the state x is [s]
   core::Mat3 R = core::Mat3::Identity();  ///< variance of the mean, SIMU axes [rad²]
 
-  bool add(const AttitudeMatch& m, double dt_s) {
+  bool add(const AttitudeMatch& m, double t_s) {
     if (count >= kMaxSamples) return false;
-    samples[static_cast<std::size_t>(count++)] = Sample{m, dt_s};
+    samples[static_cast<std::size_t>(count++)] = Sample{m, t_s};
     return true;
   }
   void clear() { count = 0; }
@@ -154,7 +155,7 @@ struct AttitudeMatchMean {
   core::Vec3 h(const StateVec<L>& x) const {
     core::Vec3 s = core::Vec3::Zero();
     for (int k = 0; k < count; ++k)
-      s += samples[k].m.C_bn_simu.transpose() * samples[k].m.template h<L>(at_sample<L>(x, samples[k].dt_s));
+      s += samples[k].m.C_bn_simu.transpose() * samples[k].m.template h<L>(at_sample<L>(x, now_s - samples[k].t_s));
     return s / count;
   }
 
@@ -163,9 +164,10 @@ struct AttitudeMatchMean {
     MeasJac<L, 3> j = MeasJac<L, 3>::Zero();
     for (int k = 0; k < count; ++k) {
       const Sample& sk = samples[k];
-      MeasJac<L, 3> jk = sk.m.C_bn_simu.transpose() * sk.m.template H<L>(at_sample<L>(x, sk.dt_s));
+      const double dt = now_s - sk.t_s;
+      MeasJac<L, 3> jk = sk.m.C_bn_simu.transpose() * sk.m.template H<L>(at_sample<L>(x, dt));
       if constexpr (kHasFlexRate<L>)
-        jk.template block<3, 3>(0, L::kZetaFlexRate) -= sk.dt_s * jk.template block<3, 3>(0, L::kZetaFlex);
+        jk.template block<3, 3>(0, L::kZetaFlexRate) -= dt * jk.template block<3, 3>(0, L::kZetaFlex);
       j += jk;
     }
     return j / count;
