@@ -9,6 +9,7 @@
 #include "tadds/core/markov.hpp"
 #include "tadds/core/rotations.hpp"
 #include "tadds/core/units.hpp"
+#include "tadds/filter/measurements.hpp"
 #include "tadds/pipeline/vibration_meter.hpp"
 
 namespace tadds::config {
@@ -56,7 +57,13 @@ Vec3 lever_rate_variance(const StationSpec& s, bool flexure_in_states) {
 /// Samples per attitude-match interval that the match averages (1: a point match).
 int att_mean_samples(const StationSpec& s) {
   if (!s.filter.att_match_mean || !(s.filter.att_rate_hz > 0.0)) return 1;
-  return std::max(1, static_cast<int>(std::lround(s.rate_hz / s.filter.att_rate_hz)));
+  const int n = std::max(1, static_cast<int>(std::lround(s.rate_hz / s.filter.att_rate_hz)));
+  if (n > filter::AttitudeMatchMean::kMaxSamples)
+    throw Error(
+        fmt::format("sensor {}: filter.att_match: mean averages at most {} SIMU samples per attitude match; "
+                    "rate_hz {:g} / att_rate_hz {:g} = {} (raise att_rate_hz or use point)",
+                    s.sensor_id, filter::AttitudeMatchMean::kMaxSamples, s.rate_hz, s.filter.att_rate_hz, n));
+  return n;
 }
 
 Vec3 model_angle_variance_above_meter(const StationSpec& s, int n) {

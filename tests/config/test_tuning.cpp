@@ -10,6 +10,7 @@
 #include "tadds/core/rotations.hpp"
 #include "tadds/core/units.hpp"
 #include "tadds/sim/scenario.hpp"
+#include "test_util.hpp"
 
 using namespace tadds;
 using namespace tadds::config;
@@ -165,6 +166,10 @@ TEST(Tuning, TheIntervalMeanMatchGetsTheVarianceOfTheMeanOfEachMode) {
   const pipeline::AlignerConfig a = aligner_config(s, MinsSpec{});
   EXPECT_TRUE(a.att_match_mean);
   EXPECT_LT(a.declared_att_mean_vibration_var_b_rad2.x(), a.declared_att_vibration_var_b_rad2.x());
+  s.filter.att_rate_hz = 0.5;  // 400 samples per match: more than the mean holds, and said so
+  EXPECT_NE(tadds::test::error_of([&] { aligner_config(s, MinsSpec{}); }).find("att_rate_hz 0.5 = 400"),
+            std::string::npos);
+  s.filter.att_rate_hz = 20.0;
   s.filter.att_match_mean = false;
   const pipeline::AlignerConfig p = aligner_config(s, MinsSpec{});
   EXPECT_EQ(p.declared_att_mean_vibration_var_b_rad2, p.declared_att_vibration_var_b_rad2);
