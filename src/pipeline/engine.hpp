@@ -206,11 +206,7 @@ class Engine final : public EngineBase {
     if constexpr (filter::kHasZeta<L>) {
       // the interval-mean match: every sample of the interval, this one included
       if (cfg_.att_match_mean && (m->validity & core::kNavValidAttitude)) {
-        filter::AttitudeMatch am;
-        am.C_bn_simu = nav_.q_bn.toRotationMatrix();
-        am.C_ab_nominal = C_ab_nom_;
-        am.C_an = m->q_an.toRotationMatrix();
-        att_window_.add(am, core::ns_to_s(s.stamp_ns));
+        att_window_.add(attitude_match(*m), core::ns_to_s(s.stamp_ns));
       }
     }
     if ((due_vel || due_att)) flush_propagation();
@@ -235,10 +231,7 @@ class Engine final : public EngineBase {
     }
     if constexpr (filter::kHasZeta<L>) {
       if (!cfg_.att_match_mean && due_att && (m->validity & core::kNavValidAttitude)) {
-        filter::AttitudeMatch am;
-        am.C_bn_simu = nav_.q_bn.toRotationMatrix();
-        am.C_ab_nominal = C_ab_nom_;
-        am.C_an = m->q_an.toRotationMatrix();
+        filter::AttitudeMatch am = attitude_match(*m);
         am.R = am.C_bn_simu * R_att_b_ * am.C_bn_simu.transpose();
         const Vec3 nu = am.z() - am.template h<L>(ekf_.x());
         const auto H = am.template H<L>(ekf_.x());
@@ -342,6 +335,15 @@ class Engine final : public EngineBase {
     const filter::UpdateOutcome o = ekf_.template update<3>(nu, H, att_window_.R, att_gate_, att_c);
     report_s(InnovationRecord::Kind::kAttitude, now_ns, nu, S, att_c.last_nis, o);
     return apply(o, ev);
+  }
+
+  /// The attitude match of this instant (its R is the caller's: per point or per interval mean).
+  filter::AttitudeMatch attitude_match(const core::NavSample& m) const {
+    filter::AttitudeMatch am;
+    am.C_bn_simu = nav_.q_bn.toRotationMatrix();
+    am.C_ab_nominal = C_ab_nom_;
+    am.C_an = m.q_an.toRotationMatrix();
+    return am;
   }
 
   filter::VelocityMatch velocity_match(const core::NavSample& m) const {
