@@ -256,6 +256,38 @@
       </topic>
     </data_reader>
 
+    <!-- tadds.imu.zero_copy: data sharing ON. The SIMU publishes ImuStreamSample (unkeyed, plain:
+         what Fast DDS 2.9 data sharing demands) on its own topic tadds/imu/<sensor_id>, written
+         into a sample loaned from the writer's shared segment (/dev/shm/fast_datasharing_*); a
+         reader on the same host takes it as a loan, with no serialisation and no copy by Fast DDS;
+         a reader on another host gets it through the participant's transports. Both ends must use
+         the pair (a keyed tadds.imu reader never sees these topics). Best effort, keep last 256:
+         a reader more than 256 samples (1.28 s at 200 Hz) behind loses the overwritten ones
+         (counted). Preallocated memory: data sharing and loans need a fixed pool. Measured against
+         the other profiles in docs/performance.md ("Zero copy for the IMU"). -->
+    <data_writer profile_name="tadds.imu.zero_copy.writer">
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>ON</kind></data_sharing>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+      </topic>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+    <data_reader profile_name="tadds.imu.zero_copy.reader">
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>ON</kind></data_sharing>
+      </qos>
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>256</depth></historyQos>
+      </topic>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+
     <!-- ============================== MINS navigation (NavSolution) ============================= -->
 
     <!-- Reliable, transient local, keep last 1: a late joiner gets the latest solution. -->

@@ -83,7 +83,9 @@ void add_matrix_options(CLI::App& sub, MatrixOptions& o) {
          "DIR --identity latency), ipc:PROFILE, inproc:PROFILE (participant profile)")
       ->delimiter(',')
       ->capture_default_str();
-  sub.add_option("--types", o.types, "types: imu, nav, alignment, ping:N (LatencyPing of N serialized bytes)")
+  sub.add_option("--types", o.types,
+                 "types: imu, imu_stream (the unkeyed per-sensor IMU type of tadds.imu.zero_copy), nav, alignment, "
+                 "ping:N (LatencyPing of N serialized bytes)")
       ->delimiter(',')
       ->capture_default_str();
   sub.add_option("--qos", o.qos,

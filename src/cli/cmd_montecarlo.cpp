@@ -328,8 +328,10 @@ void register_montecarlo(CLI::App& app, Context& ctx) {
                   "Comma-separated filter models: v, vatt, vatt-wavelet (the paper's); also vatt-rw (the paper's "
                   "random-walk flexure), vatt18 (the 18-state model on raw data), vatt24 (V&ATT with the "
                   "second-order angular flexure) and vatt30 (vatt24 plus the lever arm's linear flexure as states); "
-                  "MODEL+denoise=off|on|auto sets the wavelet denoising apart from the model (as filter.denoise in "
-                  "an installation, --denoise in align)")
+                  "options follow the model, joined by '+': +denoise=off|on|auto (the wavelet denoising apart from "
+                  "the model, as filter.denoise in an installation, --denoise in align), "
+                  "+match_noise=installation|measured (filter.match_noise, --match-noise) and "
+                  "+att_match=point|mean (filter.att_match, --att-match), e.g. vatt30+match_noise=measured")
       ->capture_default_str();
   sub->add_option("--vel-rate", o->vel_rate_hz,
                   "Velocity-matching rate [Hz] (the study runs at the paper's rates, whatever the installation's "

@@ -43,6 +43,7 @@ class SimuSet {
     for (auto& p : pubs_) ok = p->writer().wait_for_acknowledgments(t) && ok;
     return ok;
   }
+  const std::map<std::uint32_t, dds::SimuPublisher*>& by_id() const { return by_id_; }
   void add(std::unique_ptr<dds::SimuPublisher> p) {
     by_id_[p->sensor_id()] = p.get();
     pubs_.push_back(std::move(p));
@@ -79,9 +80,13 @@ int run_simu(const SimuOptions& o) {
     set.add(std::make_unique<dds::SimuPublisher>(p, o.dds.topics.imu, o.dds.profiles.imu_writer, id,
                                                  [](const dds::EndpointEvent& e) { spdlog::info("{}", e.message); }));
   }
-  std::string idtext;
+  std::string idtext, topics;
   for (std::uint32_t id : ids) idtext += (idtext.empty() ? "" : ",") + std::to_string(id);
-  spdlog::info("simu: sensor {} -> '{}' from {} (profile {}, speed {})", idtext, o.dds.topics.imu,
+  for (const auto& [id, pub] : set.by_id())
+    if (topics.find(pub->topic()) == std::string::npos) topics += (topics.empty() ? "'" : ", '") + pub->topic() + "'";
+  if (!set.by_id().empty() && set.by_id().begin()->second->writer().loans())
+    topics += " (ImuStreamSample, one topic per sensor, written from loaned shared memory: data sharing)";
+  spdlog::info("simu: sensor {} -> {} from {} (profile {}, speed {})", idtext, topics,
                o.replay.empty() ? "scenario " + (o.scenario.path.empty() ? "built-in" : o.scenario.path) : o.replay,
                o.dds.profiles.imu_writer, o.pub.speed);
   const auto r = publish_stream(

@@ -156,8 +156,32 @@ struct AlignmentNode::Impl {
   fdds::InstanceHandle_t own_writer_{};
   std::unique_ptr<Reader<tadds::AlignmentState>> state_reader_;
   std::unique_ptr<Reader<tadds::NavSolution>> nav_reader_;
-  std::unique_ptr<Reader<tadds::ImuSample>> imu_reader_;
+  std::unique_ptr<Reader<tadds::ImuSample>> imu_reader_;  ///< the keyed IMU topic, or (data sharing ON)
+  std::map<std::uint32_t, std::unique_ptr<Reader<tadds::ImuStreamSample>>> imu_streams_;  ///< one per sensor
+  std::set<std::uint32_t> stream_mismatch_logged_;  ///< per-sensor topics whose samples named another id
   std::thread worker_;
+
+  /// The topic sensor `id`'s samples come on.
+  std::string imu_topic(std::uint32_t id) const {
+    return imu_streams_.empty() ? cfg_.topics.imu : imu_stream_topic(cfg_.topics.imu, id);
+  }
+  /// The instance handle a per-sensor topic's samples and deadline events carry (its topic has
+  /// no key, so Fast DDS gives none): the sensor id in the handle's bytes.
+  static fdds::InstanceHandle_t stream_instance(std::uint32_t id) {
+    fdds::InstanceHandle_t h;
+    for (int i = 0; i < 4; ++i) h.value[i] = static_cast<std::uint8_t>(id >> (8 * i));
+    h.value[15] = 0x5A;  // not a key hash of the keyed topic's
+    return h;
+  }
+  void make_imu_readers();
+  /// Whether `writer` is a matched writer of sensor `id`'s IMU topic.
+  bool imu_matched(std::uint32_t id, const fdds::InstanceHandle_t& writer) {
+    std::lock_guard<std::mutex> guard(silent_mutex_);  // not while the destructor deletes the readers
+    if (!readers_ready_) return false;
+    if (imu_reader_) return imu_reader_->is_matched(writer);
+    const auto it = imu_streams_.find(id);
+    return it != imu_streams_.end() && it->second->is_matched(writer);
+  }
 };
 
 AlignmentNode::AlignmentNode(Participant& participant, AlignmentNodeConfig cfg)
@@ -235,18 +259,7 @@ void AlignmentNode::Impl::start() {
           enqueue(NavItem{from_msg(m), m.source_id(), info.publication_handle, steady_ns()});
         },
         [this](const EndpointEvent& e) { on_event(e, false); });
-    imu_reader_ = std::make_unique<Reader<tadds::ImuSample>>(
-        *participant_, cfg_.topics.imu, cfg_.profiles.imu_reader,
-        [this](const tadds::ImuSample& m, const fdds::SampleInfo& info) {
-          any_sample_ = true;
-          enqueue(ImuItem{from_msg(m), m.sensor_id(), info.instance_handle, info.publication_handle, steady_ns()});
-        },
-        [this](const EndpointEvent& e) { on_event(e, true); },
-        sensor_filter_expression(cfg_.sensor_content_filter ? cfg_.sensor_ids : std::vector<std::uint32_t>{}));
-    // The node's own IMU deadline only where Fast DDS has none and the stream is a live one.
-    const fdds::DataReaderQos q = imu_reader_->get()->get_qos();
-    node_deadline_ = cfg_.imu_deadline_periods > 0.0 && q.deadline().period == eprosima::fastrtps::c_TimeInfinite &&
-                     q.reliability().kind == fdds::BEST_EFFORT_RELIABILITY_QOS;
+    make_imu_readers();
     readers_ready_ = true;  // the worker may look at the readers from now on
   } catch (...) {
     {
@@ -256,6 +269,7 @@ void AlignmentNode::Impl::start() {
     cv_.notify_all();
     worker_.join();
     imu_reader_.reset();
+    imu_streams_.clear();
     nav_reader_.reset();
     state_reader_.reset();
     state_writer_.reset();
@@ -270,6 +284,7 @@ AlignmentNode::Impl::~Impl() {
     readers_ready_ = false;
   }
   imu_reader_.reset();
+  imu_streams_.clear();
   nav_reader_.reset();
   state_reader_.reset();
   {
@@ -280,6 +295,57 @@ AlignmentNode::Impl::~Impl() {
   if (worker_.joinable()) worker_.join();
   state_writer_.reset();
   owned_participant_.reset();
+}
+
+void AlignmentNode::Impl::make_imu_readers() {
+  fdds::DataReaderQos q;
+  if (participant_->data_sharing_on(ProfileKind::data_reader, cfg_.profiles.imu_reader)) {
+    // Zero copy: one unkeyed topic per sensor aligned here (the topics are the content filter).
+    const std::vector<std::uint32_t> ids = cfg_.sensor_ids.empty() ? cfg_.installation.sensor_ids() : cfg_.sensor_ids;
+    for (std::uint32_t id : ids) {
+      const std::string topic = imu_stream_topic(cfg_.topics.imu, id);
+      auto reader = std::make_unique<Reader<tadds::ImuStreamSample>>(
+          *participant_, topic, cfg_.profiles.imu_reader,
+          [this, id, topic](const tadds::ImuStreamSample& m, const fdds::SampleInfo& info) {
+            any_sample_ = true;
+            if (m.sensor_id() != id) {
+              bool first = false;
+              {
+                std::lock_guard<std::mutex> lk(mutex_);
+                ++counters_.unknown_sensor;
+                first = stream_mismatch_logged_.insert(id).second;
+              }
+              if (first)
+                log(pipeline::LogLevel::kWarn,
+                    fmt::format("alignment node: topic '{}': a sample names sensor_id {}, not {}; such samples are "
+                                "skipped",
+                                topic, m.sensor_id(), id));
+              return;
+            }
+            enqueue(ImuItem{from_msg(m), id, stream_instance(id), info.publication_handle, steady_ns()});
+          },
+          [this, id](const EndpointEvent& e) {
+            EndpointEvent ev = e;
+            ev.instance = stream_instance(id);
+            on_event(ev, true);
+          });
+      q = reader->get()->get_qos();
+      imu_streams_.emplace(id, std::move(reader));
+    }
+  } else {
+    imu_reader_ = std::make_unique<Reader<tadds::ImuSample>>(
+        *participant_, cfg_.topics.imu, cfg_.profiles.imu_reader,
+        [this](const tadds::ImuSample& m, const fdds::SampleInfo& info) {
+          any_sample_ = true;
+          enqueue(ImuItem{from_msg(m), m.sensor_id(), info.instance_handle, info.publication_handle, steady_ns()});
+        },
+        [this](const EndpointEvent& e) { on_event(e, true); },
+        sensor_filter_expression(cfg_.sensor_content_filter ? cfg_.sensor_ids : std::vector<std::uint32_t>{}));
+    q = imu_reader_->get()->get_qos();
+  }
+  // The node's own IMU deadline only where Fast DDS has none and the stream is a live one.
+  node_deadline_ = cfg_.imu_deadline_periods > 0.0 && q.deadline().period == eprosima::fastrtps::c_TimeInfinite &&
+                   q.reliability().kind == fdds::BEST_EFFORT_RELIABILITY_QOS;
 }
 
 void AlignmentNode::Impl::enqueue(Item item) {
@@ -375,6 +441,7 @@ void AlignmentNode::Impl::check_silent_writers() {
     }
   };
   if (imu_reader_) report(cfg_.topics.imu, imu_reader_->silent_writers(kSilent));
+  for (const auto& [id, r] : imu_streams_) report(imu_topic(id), r->silent_writers(kSilent));
   if (nav_reader_) report(cfg_.topics.nav, nav_reader_->silent_writers(kSilent));
 }
 
@@ -587,7 +654,7 @@ bool AlignmentNode::Impl::writer_allowed(const ImuItem& m) {
         log(pipeline::LogLevel::kWarn,
             fmt::format("alignment node: topic '{}': sensor {}: samples of writer {} refused: its participant is not "
                         "authenticated (only '{}' may publish this sensor)",
-                        cfg_.topics.imu, m.sensor_id, fmt::streamed(writer), want));
+                        imu_topic(m.sensor_id), m.sensor_id, fmt::streamed(writer), want));
       return false;
     }
     const bool ok = subject_common_name(*subject) == want;
@@ -596,7 +663,7 @@ bool AlignmentNode::Impl::writer_allowed(const ImuItem& m) {
       log(pipeline::LogLevel::kWarn,
           fmt::format("alignment node: topic '{}': sensor {}: samples of writer {} ({}) refused: only the writer "
                       "authenticated as '{}' may publish this sensor",
-                      cfg_.topics.imu, m.sensor_id, fmt::streamed(writer), *subject, want));
+                      imu_topic(m.sensor_id), m.sensor_id, fmt::streamed(writer), *subject, want));
   }
   if (!it->second) {
     std::lock_guard<std::mutex> lk(mutex_);
@@ -619,12 +686,12 @@ void AlignmentNode::Impl::handle(const ImuItem& m) {
     if (unknown_logged_.insert(m.sensor_id).second) {
       log(pipeline::LogLevel::kWarn,
           fmt::format("alignment node: topic '{}': sensor_id {} is not aligned here; its samples are skipped",
-                      cfg_.topics.imu, m.sensor_id));
+                      imu_topic(m.sensor_id), m.sensor_id));
     }
     return;
   }
   if (s->publication != fdds::InstanceHandle_t{} && m.publication != s->publication &&
-      m.arrival_ns - s->last_sample_ns < kWriterTakeoverNs && imu_reader_ && imu_reader_->is_matched(s->publication)) {
+      m.arrival_ns - s->last_sample_ns < kWriterTakeoverNs && imu_matched(m.sensor_id, s->publication)) {
     // Two writers of one sensor_id (two `tadds simu` for one station, a misconfigured pylon): the
     // first keeps the station while it delivers; the other's samples are dropped, said once.
     {
@@ -636,7 +703,7 @@ void AlignmentNode::Impl::handle(const ImuItem& m) {
           fmt::format("alignment node: sensor {}: a second writer publishes sensor_id {} on '{}': {} while {} "
                       "does; its samples are dropped (the first writer keeps the station until silent for {} s). "
                       "Two SIMU publishers with one --sensor-id?",
-                      m.sensor_id, m.sensor_id, cfg_.topics.imu, writer_origin(m.publication),
+                      m.sensor_id, m.sensor_id, imu_topic(m.sensor_id), writer_origin(m.publication),
                       writer_origin(s->publication), kWriterTakeoverNs / 1'000'000'000));
     }
     return;
@@ -647,7 +714,7 @@ void AlignmentNode::Impl::handle(const ImuItem& m) {
     s->seq_base = s->latest ? s->latest->seq + 1 : s->seq_base;
     log(pipeline::LogLevel::kWarn,
         fmt::format("alignment node: sensor {}: new publisher on '{}'; the alignment restarts", m.sensor_id,
-                    cfg_.topics.imu));
+                    imu_topic(m.sensor_id)));
     new_aligner(m.sensor_id, *s, m.s.stamp_ns, false);
     {
       std::lock_guard<std::mutex> lk(mutex_);
@@ -709,7 +776,7 @@ void AlignmentNode::Impl::check_node_deadlines(std::int64_t now_ns) {
     log(pipeline::LogLevel::kWarn,
         fmt::format("alignment node: topic '{}': sensor {}: no sample for {:.1f} ms, over the deadline of {:g} "
                     "sample periods (supervised by the node: the reader profile has none)",
-                    cfg_.topics.imu, id, static_cast<double>(silence_ns) * 1e-6, cfg_.imu_deadline_periods));
+                    imu_topic(id), id, static_cast<double>(silence_ns) * 1e-6, cfg_.imu_deadline_periods));
   }
 }
 
@@ -808,7 +875,9 @@ AlignmentNodeCounters AlignmentNode::counters() const {
 }
 
 std::int32_t AlignmentNode::imu_writers() const {
-  return impl_->imu_reader_ ? impl_->imu_reader_->matched() : 0;
+  std::int32_t n = impl_->imu_reader_ ? impl_->imu_reader_->matched() : 0;
+  for (const auto& [id, r] : impl_->imu_streams_) n += r->matched();
+  return n;
 }
 std::int32_t AlignmentNode::nav_writers() const {
   return impl_->nav_reader_ ? impl_->nav_reader_->matched() : 0;

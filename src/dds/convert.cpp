@@ -36,8 +36,10 @@ core::Quat quat(const std::array<double, 4>& a) {
 }
 }  // namespace
 
-tadds::ImuSample to_msg(const core::ImuIncrement& s, std::uint32_t sensor_id) {
-  tadds::ImuSample m;
+namespace {
+// ImuSample and ImuStreamSample have the same members.
+template <class Msg>
+void fill_imu(const core::ImuIncrement& s, std::uint32_t sensor_id, Msg& m) {
   m.sensor_id(sensor_id);
   m.seq(s.seq);
   m.stamp_ns(s.stamp_ns);
@@ -45,10 +47,10 @@ tadds::ImuSample to_msg(const core::ImuIncrement& s, std::uint32_t sensor_id) {
   m.dtheta_b(arr(s.dtheta_b_rad));
   m.dv_b(arr(s.dv_b_mps));
   m.status(s.status);
-  return m;
 }
 
-core::ImuIncrement from_msg(const tadds::ImuSample& m) {
+template <class Msg>
+core::ImuIncrement imu_from(const Msg& m) {
   core::ImuIncrement s;
   s.stamp_ns = m.stamp_ns();
   s.dt_s = core::ns_to_s(m.interval_ns());
@@ -57,6 +59,25 @@ core::ImuIncrement from_msg(const tadds::ImuSample& m) {
   s.seq = m.seq();
   s.status = m.status();
   return s;
+}
+}  // namespace
+
+tadds::ImuSample to_msg(const core::ImuIncrement& s, std::uint32_t sensor_id) {
+  tadds::ImuSample m;
+  fill_imu(s, sensor_id, m);
+  return m;
+}
+
+core::ImuIncrement from_msg(const tadds::ImuSample& m) {
+  return imu_from(m);
+}
+
+void to_msg(const core::ImuIncrement& s, std::uint32_t sensor_id, tadds::ImuStreamSample& m) {
+  fill_imu(s, sensor_id, m);
+}
+
+core::ImuIncrement from_msg(const tadds::ImuStreamSample& m) {
+  return imu_from(m);
 }
 
 tadds::NavSolution to_msg(const core::NavSample& s, std::uint32_t source_id) {

@@ -49,6 +49,11 @@ Participant::Participant(QosProfiles profiles, const std::string& profile, int d
         fmt::format("removed {} shared-memory port(s) and {} segment(s) of Fast DDS left in /dev/shm by killed "
                     "processes (no live process held their locks)",
                     cleaned.ports, cleaned.segments));
+  if (cleaned.data_sharing > 0)
+    warn(
+        fmt::format("removed {} data-sharing segment(s) of Fast DDS left in /dev/shm by killed processes (no live "
+                    "process mapped them)",
+                    cleaned.data_sharing));
   if (security_enabled(qos)) {
     security_files_ = check_security_files(qos, profile);  // throws naming the file and the reason
     monitor_ = std::make_unique<detail::SecurityMonitor>(std::move(on_security), auth_timeout);
@@ -196,6 +201,34 @@ fdds::TopicDescription* Participant::filtered_topic(fdds::Topic* topic, const st
   return cft;
 }
 
+std::string Participant::data_sharing_hint(int kind, const std::string& type_name) const {
+  if (kind != fdds::ON) return {};
+  const fdds::TypeSupport t = participant_->find_type(type_name);
+  if (t.empty() || !t->m_isGetKeyDefined) return {};
+  return fmt::format(
+      " The profile turns data sharing ON, which Fast DDS 2.9 refuses for the keyed type {}: data sharing needs an "
+      "unkeyed, bounded type (the IMU's is ImuStreamSample, which SimuPublisher and AlignmentNode choose on such a "
+      "profile)",
+      type_name);
+}
+
+bool Participant::data_sharing_on(ProfileKind kind, const std::string& profile) const {
+  profiles_.require(kind, profile);
+  if (kind == ProfileKind::data_writer) {
+    fdds::DataWriterQos qos;
+    if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
+      throw Error(fmt::format("{}: Fast DDS has no data_writer profile '{}' loaded", profiles_.path(), profile));
+    return qos.data_sharing().kind() == fdds::ON;
+  }
+  if (kind == ProfileKind::data_reader) {
+    fdds::DataReaderQos qos;
+    if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
+      throw Error(fmt::format("{}: Fast DDS has no data_reader profile '{}' loaded", profiles_.path(), profile));
+    return qos.data_sharing().kind() == fdds::ON;
+  }
+  throw Error(fmt::format("data_sharing_on: '{}' is a {} profile, not a writer or reader's", profile, to_string(kind)));
+}
+
 fdds::DataWriter* Participant::create_writer(fdds::Topic* topic, const std::string& profile,
                                              fdds::DataWriterListener* listener) {
   profiles_.require(ProfileKind::data_writer, profile);
@@ -204,8 +237,9 @@ fdds::DataWriter* Participant::create_writer(fdds::Topic* topic, const std::stri
     throw Error(fmt::format("{}: Fast DDS has no data_writer profile '{}' loaded", profiles_.path(), profile));
   auto* w = publisher_->create_datawriter(topic, qos, listener, fdds::StatusMask::all());
   if (w == nullptr)
-    throw Error(fmt::format("topic '{}': cannot create a writer with profile '{}' of {} (inconsistent QoS?{})",
+    throw Error(fmt::format("topic '{}': cannot create a writer with profile '{}' of {} (inconsistent QoS?{}{})",
                             topic->get_name(), profile, profiles_.path(),
+                            data_sharing_hint(qos.data_sharing().kind(), topic->get_type_name()),
                             monitor_ ? permission_hint(security_files_, true, topic->get_name()) : std::string()));
   if (monitor_) monitor_->add_local_endpoint(w->guid(), topic->get_name());
   return w;
@@ -219,8 +253,9 @@ fdds::DataReader* Participant::create_reader(fdds::TopicDescription* topic, cons
     throw Error(fmt::format("{}: Fast DDS has no data_reader profile '{}' loaded", profiles_.path(), profile));
   auto* r = subscriber_->create_datareader(topic, qos, listener, fdds::StatusMask::all());
   if (r == nullptr)
-    throw Error(fmt::format("topic '{}': cannot create a reader with profile '{}' of {} (inconsistent QoS?{})",
+    throw Error(fmt::format("topic '{}': cannot create a reader with profile '{}' of {} (inconsistent QoS?{}{})",
                             topic->get_name(), profile, profiles_.path(),
+                            data_sharing_hint(qos.data_sharing().kind(), topic->get_type_name()),
                             monitor_ ? permission_hint(security_files_, false, topic->get_name()) : std::string()));
   if (monitor_) monitor_->add_local_endpoint(r->guid(), topic->get_name());
   return r;

@@ -127,6 +127,20 @@ ShmCleanup clean_stale_shared_memory(std::chrono::seconds min_age, const std::st
     }
     if (fs::remove(p, rm)) ++done.orphan_ports;
   }
+
+  // Data sharing (the zero-copy profiles): one segment per writer and reader, named by its GUID,
+  // with no lock file; after a kill it stays. It goes once no process maps it.
+  static const std::regex data_sharing("^fast_datasharing_[0-9a-f.]+_[0-9a-f.]+$");
+  std::vector<fs::path> shared;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    if (std::regex_match(it->path().filename().string(), data_sharing) && old_enough(it->path().string(), min_age))
+      shared.push_back(it->path());
+  }
+  for (const fs::path& p : shared) {
+    if (is_mapped(p)) continue;
+    std::error_code rm;
+    if (fs::remove(p, rm)) ++done.data_sharing;
+  }
   return done;
 }
 

@@ -28,6 +28,8 @@ std::string TypeSpec::spec() const {
   switch (kind) {
     case TypeKind::imu:
       return "imu";
+    case TypeKind::imu_stream:
+      return "imu_stream";
     case TypeKind::nav:
       return "nav";
     case TypeKind::alignment:
@@ -42,6 +44,8 @@ std::string TypeSpec::short_name() const {
   switch (kind) {
     case TypeKind::imu:
       return "ImuSample";
+    case TypeKind::imu_stream:
+      return "ImuStreamSample";
     case TypeKind::nav:
       return "NavSolution";
     case TypeKind::alignment:
@@ -60,6 +64,8 @@ std::string TypeSpec::project_qos_set() const {
   switch (kind) {
     case TypeKind::imu:
       return "tadds.imu.low_latency";  // the default IMU profile (dds::ProfileNames)
+    case TypeKind::imu_stream:
+      return "tadds.imu.zero_copy";
     case TypeKind::nav:
       return "tadds.nav";
     case TypeKind::alignment:
@@ -74,7 +80,7 @@ bool TypeSpec::is_project_qos_set(const std::string& set) const {
   if (!is_tadds_type()) return false;
   // The family: tadds.imu.low_latency is the IMU default, tadds.imu (deadline) one of its variants.
   std::string p = project_qos_set();
-  if (kind == TypeKind::imu) p = "tadds.imu";
+  if (kind == TypeKind::imu || kind == TypeKind::imu_stream) p = "tadds.imu";
   return set == p || set.rfind(p + ".", 0) == 0;
 }
 
@@ -86,6 +92,7 @@ std::size_t latency_ping_overhead() {
 
 TypeSpec parse_type_spec(const std::string& text) {
   if (text == "imu") return {TypeKind::imu, 0};
+  if (text == "imu_stream") return {TypeKind::imu_stream, 0};
   if (text == "nav") return {TypeKind::nav, 0};
   if (text == "alignment") return {TypeKind::alignment, 0};
   if (text.rfind("ping:", 0) == 0) {
@@ -97,7 +104,8 @@ TypeSpec parse_type_spec(const std::string& text) {
       throw Error(fmt::format("type '{}': ping:N needs a serialized size N in {}..{} bytes", text, lo, hi));
     return {TypeKind::ping, static_cast<std::size_t>(v)};
   }
-  throw Error(fmt::format("unknown type '{}': use imu, nav, alignment or ping:N (N = serialized bytes)", text));
+  throw Error(
+      fmt::format("unknown type '{}': use imu, imu_stream, nav, alignment or ping:N (N = serialized bytes)", text));
 }
 
 TypeSpec same_size_ping(const TypeSpec& t) {
@@ -112,6 +120,17 @@ T prototype(const TypeSpec& t);
 template <>
 tadds::ImuSample prototype(const TypeSpec&) {
   tadds::ImuSample m;
+  m.sensor_id(7);
+  m.stamp_ns(1'000'000'000LL);
+  m.interval_ns(5'000'000);
+  m.dtheta_b({1.2e-5, -3.4e-6, 5.6e-7});
+  m.dv_b({4.9e-2, 1.0e-3, -4.9e-2});
+  return m;
+}
+
+template <>
+tadds::ImuStreamSample prototype(const TypeSpec&) {
+  tadds::ImuStreamSample m;
   m.sensor_id(7);
   m.stamp_ns(1'000'000'000LL);
   m.interval_ns(5'000'000);
@@ -169,6 +188,8 @@ decltype(auto) with_type(const TypeSpec& t, F&& f) {
   switch (t.kind) {
     case TypeKind::imu:
       return f(tadds::ImuSample{});
+    case TypeKind::imu_stream:
+      return f(tadds::ImuStreamSample{});
     case TypeKind::nav:
       return f(tadds::NavSolution{});
     case TypeKind::alignment:
@@ -198,7 +219,7 @@ std::string incompatibility(const TypeSpec& t, const fdds::DataWriterQos& w, con
         "data-sharing is ON in the profile, but {} is keyed: Fast DDS 2.9 data-sharing needs an "
         "unkeyed, bounded type (use type ping:{})",
         t.idl_name(), serialized_size(t));
-  return {};  // LatencyPing is unkeyed and bounded
+  return {};  // LatencyPing and ImuStreamSample are unkeyed and bounded
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -220,6 +220,26 @@ TEST(EndToEnd, RunWithTheDdsDeadlineImuProfiles) {
   EXPECT_NE(both.out.find("--reliable"), std::string::npos) << both.out;
 }
 
+TEST(EndToEnd, RunWithTheZeroCopyImuProfiles) {
+  // Data sharing: `tadds simu` writes ImuStreamSample from loans on <imu topic>/1, `tadds align`
+  // reads that topic; every other topic as usual.
+  const fs::path d = tmp_dir("e2e_zero_copy");
+  const Cmd live =
+      run("run --speed 16 --no-plots --seed 5 --timeout 120 --qos-imu-writer tadds.imu.zero_copy.writer "
+          "--qos-imu-reader tadds.imu.zero_copy.reader --out " +
+          (d / "run").string() + dds_args());
+  ASSERT_EQ(live.rc, 0) << live.out;
+  EXPECT_NE(live.out.find("converged"), std::string::npos) << live.out;
+  std::ifstream simu_log(d / "run" / "simu.log");
+  const std::string simu((std::istreambuf_iterator<char>(simu_log)), std::istreambuf_iterator<char>());
+  EXPECT_NE(simu.find("'e2e/imu_" + std::to_string(getpid()) +
+                      "/1' (ImuStreamSample, one topic per sensor, written "
+                      "from loaned shared memory"),
+            std::string::npos)
+      << simu;
+  EXPECT_GT(last_row(d / "run" / "align_1.csv").at("vel_updates"), 90.0);
+}
+
 TEST(EndToEnd, CtrlCStopsEveryChild) {
   const fs::path d = tmp_dir("e2e_sigint");
   const fs::path out = d / "stdout.txt";

@@ -1,6 +1,7 @@
 // The alignment participant (dds::AlignmentNode) against in-process publishers on loopback:
 // the DDS result equals the offline pipeline's, several SIMUs align independently, bad samples,
 // QoS mismatches, late joining, a restarted SIMU, a MINS outage and a lossy best-effort link.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -361,6 +362,51 @@ TEST(AlignmentNode, ThreeSimusAlignToTheirOwnTruth) {
     // Same as the offline pipeline of that station alone: the instances are independent.
     const auto ref = offline(r, s, config_of(sc, static_cast<std::uint32_t>(s + 1), 1e6));
     EXPECT_NEAR((e->zeta_rad - ref.zeta_rad).norm(), 0.0, 1e-9);
+  }
+}
+
+TEST(AlignmentNode, OnTheZeroCopyProfilesEachSimuHasItsOwnTopicAndAlignsAsOffline) {
+  // Data sharing ON in the IMU profiles: the SIMUs write ImuStreamSample from loans on
+  // <imu>/<sensor_id>, the node reads one topic per station of its installation.
+  const sim::Scenario sc = scenario_with(3);
+  const sim::SimResult r = sim::simulate(sc, 11);
+  const auto t = topics();
+  Node node(t, "tadds.imu.zero_copy.reader", rd(kNavLossless), inst_of(sc, 1e6));
+  Publishers pub(t, w(kNavLossless), "tadds.imu.zero_copy.writer", {1, 2, 3});
+  for (auto& [id, p] : pub.simu) {
+    EXPECT_EQ(p->topic(), dds::imu_stream_topic(t.imu, id));
+    EXPECT_TRUE(p->writer().loans());
+    ASSERT_TRUE(p->writer().wait_for_readers(1, 10s)) << p->topic();
+  }
+  ASSERT_TRUE(pub.mins.writer().wait_for_readers(1, 10s));
+  EXPECT_EQ(node.node->imu_writers(), 3);
+  PublishPlan plan;
+  plan.speed = 100.0;
+  publish(pub, r, plan);
+  wait_all_taken(*node.node, 3 * r.simu[0].imu.size(), r.mins.size());
+
+  // A sample whose sensor_id is not its topic's is skipped and said once.
+  dds::Writer<tadds::ImuStreamSample> stray(pub.p, dds::imu_stream_topic(t.imu, 2), "tadds.imu.zero_copy.writer");
+  ASSERT_TRUE(stray.wait_for_readers(1, 10s));
+  for (int k = 0; k < 3; ++k)
+    ASSERT_TRUE(stray.emplace([&](tadds::ImuStreamSample& m) { dds::to_msg(r.simu[1].imu.back(), 5, m); }));
+  ASSERT_TRUE(wait_until([&] { return node.node->counters().unknown_sensor >= 3; }, 10s));
+  ASSERT_TRUE(node.node->wait_idle(10s));
+  node.node->finish();
+
+  for (auto& [id, p] : pub.simu) EXPECT_EQ(p->writer().loaned_writes(), r.simu[id - 1].imu.size());
+  EXPECT_EQ(node.node->counters().unknown_sensor, 3u);
+  const std::string log = node.log_text();
+  EXPECT_NE(log.find(fmt::format("topic '{}': a sample names sensor_id 5, not 2", dds::imu_stream_topic(t.imu, 2))),
+            std::string::npos)
+      << log;
+  ASSERT_EQ(node.node->sensors(), (std::vector<std::uint32_t>{1, 2, 3}));
+  for (std::size_t s = 0; s < 3; ++s) {
+    const auto e = node.node->latest(static_cast<std::uint32_t>(s + 1));
+    ASSERT_TRUE(e.has_value());
+    const auto ref = offline(r, s, config_of(sc, static_cast<std::uint32_t>(s + 1), 1e6));
+    EXPECT_EQ(e->imu_samples, ref.imu_samples);
+    EXPECT_NEAR((e->zeta_rad - ref.zeta_rad).norm(), 0.0, 1e-9) << "sensor " << s + 1;
   }
 }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "dds_test_util.hpp"
+#include "tadds/core/error.hpp"
 #include "tadds/dds/convert.hpp"
 #include "tadds/dds/participant.hpp"
 #include "tadds/dds/topics.hpp"
@@ -103,6 +104,72 @@ TEST_F(DdsSmoke, ImuSampleBestEffortDefaultProfile) {
   const auto out = roundtrip(dds::kImuTopic, names_.imu_writer, names_.imu_reader, in);
   ASSERT_EQ(out.size(), in.size());
   EXPECT_EQ(out.front().sensor_id(), 9U);
+}
+
+TEST_F(DdsSmoke, ImuStreamSampleOnTheZeroCopyProfilesIsWrittenAndTakenAsLoans) {
+  // Plain (its memory is its CDR form), unkeyed: what Fast DDS 2.9 data sharing and loans need.
+  EXPECT_TRUE(dds::TypeSupportOf<tadds::ImuStreamSample>::type().is_plain());
+  EXPECT_FALSE(dds::TypeSupportOf<tadds::ImuStreamSample>::type().m_isGetKeyDefined);
+  const std::string topic = dds::imu_stream_topic(test::unique_topic(dds::kImuTopic), 4);
+  Collector<tadds::ImuStreamSample> got;
+  dds::Reader<tadds::ImuStreamSample> reader(
+      participant_, topic, "tadds.imu.zero_copy.reader",
+      [&](const tadds::ImuStreamSample& s, const dds::fdds::SampleInfo&) { got.add(s); });
+  dds::Writer<tadds::ImuStreamSample> writer(participant_, topic, "tadds.imu.zero_copy.writer");
+  EXPECT_TRUE(writer.loans());
+  EXPECT_TRUE(reader.loans());
+  ASSERT_TRUE(writer.wait_for_readers(1, 10s));
+  std::vector<core::ImuIncrement> in;
+  for (int i = 0; i < 40; ++i) {
+    core::ImuIncrement s;
+    s.stamp_ns = 5'000'000LL * (i + 1);
+    s.dt_s = 0.005;
+    s.dtheta_b_rad = core::Vec3(1e-5 * i, 2e-6, -3e-7);
+    s.dv_b_mps = core::Vec3(0.5, -0.01 * i, -0.049);
+    s.seq = static_cast<std::uint64_t>(i);
+    s.status = i == 7 ? 2u : 0u;
+    in.push_back(s);
+    ASSERT_TRUE(writer.emplace([&](tadds::ImuStreamSample& m) { dds::to_msg(s, 4, m); }));
+    std::this_thread::sleep_for(1ms);
+  }
+  ASSERT_TRUE(got.wait_for(in.size(), 10s));
+  const auto out = got.get();
+  ASSERT_EQ(out.size(), in.size());
+  for (std::size_t i = 0; i < in.size(); ++i) {
+    EXPECT_EQ(out[i].sensor_id(), 4u);
+    const core::ImuIncrement b = dds::from_msg(out[i]);
+    EXPECT_EQ(b.stamp_ns, in[i].stamp_ns);
+    EXPECT_EQ(b.seq, in[i].seq);
+    EXPECT_EQ(b.dt_s, in[i].dt_s);
+    EXPECT_EQ(b.status, in[i].status);
+    EXPECT_EQ(b.dtheta_b_rad, in[i].dtheta_b_rad);
+    EXPECT_EQ(b.dv_b_mps, in[i].dv_b_mps);
+  }
+  EXPECT_EQ(writer.loaned_writes(), in.size());
+  EXPECT_EQ(reader.loaned_takes(), in.size());
+  EXPECT_EQ(reader.overwritten(), 0u);
+  // write(const T&) takes the loan path too: the profile chooses, not the call.
+  tadds::ImuStreamSample m;
+  dds::to_msg(in.front(), 4, m);
+  ASSERT_TRUE(writer.write(m));
+  EXPECT_EQ(writer.loaned_writes(), in.size() + 1);
+}
+
+TEST_F(DdsSmoke, TheKeyedImuSampleOnADataSharingProfileIsRefusedWithTheReason) {
+  const std::string topic = test::unique_topic(dds::kImuTopic);
+  try {
+    dds::Writer<tadds::ImuSample> writer(participant_, topic, "tadds.imu.zero_copy.writer");
+    FAIL() << "a keyed writer with data sharing ON was created";
+  } catch (const Error& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(topic), std::string::npos) << msg;
+    EXPECT_NE(msg.find("tadds.imu.zero_copy.writer"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("keyed type tadds::ImuSample"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("ImuStreamSample"), std::string::npos) << msg;
+  }
+  // The copying profiles take no loans.
+  dds::Writer<tadds::ImuSample> keyed(participant_, topic, names_.imu_writer);
+  EXPECT_FALSE(keyed.loans());
 }
 
 TEST_F(DdsSmoke, NavSolution) {

@@ -66,7 +66,7 @@ TEST(LatencyTool, ShortRunOfEveryTransport) {
   const auto dir = tmp_dir("latency_run");
   const auto before = latency::fastdds_shm_files();
   const std::string cmd = fmt::format(
-      "'{}' latency run --domain {} --topic-prefix {} --transports udp,shm,intraprocess --types imu,ping:88 "
+      "'{}' latency run --domain {} --topic-prefix {} --transports udp,shm,intraprocess --types imu,imu_stream,ping:88 "
       "--qos auto,tadds.latency.datasharing --mode fixed --rate-hz 1000 --samples 60 --warmup 10 "
       "--discovery-timeout-ms 15000 --out-dir '{}' --no-plot --quiet > '{}/stdout.txt' 2> '{}/stderr.txt'",
       TADDS_CLI, test::test_domain_id(), test::unique_topic("tadds/latency"), dir.string(), dir.string(), dir.string());
@@ -82,6 +82,8 @@ TEST(LatencyTool, ShortRunOfEveryTransport) {
       {"udp/ImuSample/tadds.imu.low_latency", "UDPv4"},
       {"shm/ImuSample/tadds.imu.low_latency", "SHM"},
       {"intraprocess/ImuSample/tadds.imu.low_latency", "intraprocess"},
+      {"shm/ImuStreamSample/tadds.imu.zero_copy", "data-sharing"},
+      {"udp/ImuStreamSample/tadds.imu.zero_copy", "data-sharing"},
       {"shm/LatencyPing88/tadds.latency.datasharing", "data-sharing"},
       {"udp/LatencyPing88/tadds.latency.datasharing", "data-sharing"},
       {"shm/LatencyPing88/tadds.latency.best_effort", "SHM"},
@@ -116,6 +118,13 @@ TEST(LatencyTool, ShortRunOfEveryTransport) {
   EXPECT_TRUE(imu["ratios"]["p50_to_dds"].is_number());
   EXPECT_TRUE(imu["ratios"]["p50_to_udp"].is_number());
   EXPECT_TRUE(imu["within_target"].is_boolean());
+  // The zero-copy IMU type is a tadds case too, against the plain type of its size.
+  const auto& zc = by["shm/ImuStreamSample/tadds.imu.zero_copy"];
+  EXPECT_EQ(zc["role"], "tadds");
+  EXPECT_EQ(zc["baseline_dds"], "shm/LatencyPing80/tadds.latency.best_effort");
+  EXPECT_EQ(zc["details"]["keyed"], false);
+  // Data sharing is measured between processes only.
+  EXPECT_EQ(by["intraprocess/ImuStreamSample/tadds.imu.zero_copy"]["status"], "skipped");
   // A keyed type with data-sharing is skipped with the reason, not silently run another way.
   const auto& skipped = by["shm/ImuSample/tadds.latency.datasharing"];
   EXPECT_EQ(skipped["status"], "skipped");

@@ -117,3 +117,30 @@ TEST(ShmHygiene, AStalePortThatALiveSenderStillMapsIsKept) {
   ::close(fd);
   fs::remove_all(dir);
 }
+
+TEST(ShmHygiene, RemovesDataSharingSegmentsNoProcessMaps) {
+  // A killed process's data-sharing segments (zero-copy profiles) have no lock file: a segment
+  // goes when it is old and no process maps it; a mapped one (a live writer's) and a young one stay.
+  const fs::path dir = fs::temp_directory_path() / ("tadds_shm_ds_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string dead = "fast_datasharing_01.0f.78.fd.7d.7e.30.04.00.00.00.00_0.0.1.3";
+  const std::string live = "fast_datasharing_01.0f.78.fd.7d.7e.30.04.00.00.00.00_0.0.2.4";
+  const std::string young = "fast_datasharing_01.0f.aa.fd.7d.7e.30.04.00.00.00.00_0.0.1.3";
+  touch(dir / dead, true);
+  touch(dir / live, true);
+  touch(dir / young, false);
+  touch(dir / "fast_datasharing_notes.txt", true);  // not a segment name
+  const int fd = ::open((dir / live).c_str(), O_RDWR);
+  ASSERT_GE(fd, 0);
+  void* map = ::mmap(nullptr, 1, PROT_READ, MAP_SHARED, fd, 0);
+  ASSERT_NE(map, MAP_FAILED);
+  const tadds::dds::ShmCleanup c = tadds::dds::clean_stale_shared_memory(std::chrono::seconds(10), dir.string(), true);
+  EXPECT_EQ(c.data_sharing, 1);
+  EXPECT_FALSE(fs::exists(dir / dead));
+  for (const std::string& kept : {live, young, std::string("fast_datasharing_notes.txt")})
+    EXPECT_TRUE(fs::exists(dir / kept)) << kept;
+  ::munmap(map, 1);
+  ::close(fd);
+  fs::remove_all(dir);
+}

@@ -11,6 +11,9 @@ namespace tadds::dds {
 
 tadds::ImuSample to_msg(const core::ImuIncrement& s, std::uint32_t sensor_id);
 core::ImuIncrement from_msg(const tadds::ImuSample& m);
+/// Fills `m` in place (a loaned sample of the per-sensor topic, or any other).
+void to_msg(const core::ImuIncrement& s, std::uint32_t sensor_id, tadds::ImuStreamSample& m);
+core::ImuIncrement from_msg(const tadds::ImuStreamSample& m);
 
 tadds::NavSolution to_msg(const core::NavSample& s, std::uint32_t source_id);
 core::NavSample from_msg(const tadds::NavSolution& m);

@@ -11,6 +11,12 @@
 //
 // Destroy Writers and Readers before their Participant.
 //
+// Zero copy: a writer or reader whose profile turns data sharing ON (tadds.imu.zero_copy) and
+// whose type is plain (ImuStreamSample) writes into a sample loaned from its shared segment and
+// takes loaned samples (Fast DDS then neither serialises nor copies); the reader copies each
+// sample out and checks that the writer did not reuse its slot meanwhile (is_sample_valid). Every
+// other profile takes the copying path. The profile chooses; callers write and read alike.
+//
 // DDS-Security: a participant profile that names the security plugins (tadds.participant.secure*)
 // gets its files from the profile or from QosProfiles::set_security (--security DIR --identity
 // NAME). Every file is checked before Fast DDS sees it (security.hpp: a bad file fails here with
@@ -20,6 +26,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <fastdds/dds/core/LoanableSequence.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
@@ -119,6 +126,10 @@ class Participant {
   /// filter for it on their side, so the others' samples do not cross the network.
   fdds::TopicDescription* filtered_topic(fdds::Topic* topic, const std::string& expression);
 
+  /// Whether writer (data_writer) or reader (data_reader) profile `profile` turns data sharing ON
+  /// (the zero-copy profiles); throws like create_writer for an unknown profile.
+  bool data_sharing_on(ProfileKind kind, const std::string& profile) const;
+
   fdds::DataWriter* create_writer(fdds::Topic* topic, const std::string& profile, fdds::DataWriterListener* listener);
   fdds::DataReader* create_reader(fdds::TopicDescription* topic, const std::string& profile,
                                   fdds::DataReaderListener* listener);
@@ -127,6 +138,8 @@ class Participant {
 
  private:
   fdds::Topic* topic_impl(const std::string& name, fdds::TypeSupport type);
+  /// Why creation failed, when data sharing is ON (`kind`) for a keyed type; "" otherwise.
+  std::string data_sharing_hint(int kind, const std::string& type_name) const;
   void create_pub_sub();
   void teardown() noexcept;
 
@@ -208,21 +221,12 @@ class ReaderListenerBase : public fdds::DataReaderListener {
 bool wait_until(const std::function<bool()>& pred, std::chrono::milliseconds timeout);
 }  // namespace detail
 
-/// A typed writer of data type T (ImuSample, NavSolution, AlignmentState).
-template <class T>
-class Writer {
+/// What a writer offers apart from its data type (a role may hold one of several types).
+class WriterBase {
  public:
-  Writer(Participant& p, const std::string& topic, const std::string& profile, EventCallback on_event = {})
-      : participant_(p), listener_(topic, std::move(on_event)) {
-    listener_.observe_matches(p.match_observer(topic));
-    writer_ = p.create_writer(p.topic<T>(topic), profile, &listener_);
-  }
-  ~Writer() { participant_.delete_writer(writer_); }
-  Writer(const Writer&) = delete;
-  Writer& operator=(const Writer&) = delete;
+  WriterBase(const WriterBase&) = delete;
+  WriterBase& operator=(const WriterBase&) = delete;
 
-  /// Writes one sample; false if Fast DDS refused it (e.g. a reliable writer timed out).
-  bool write(const T& sample) { return writer_->write(const_cast<T*>(&sample)); }
   std::int32_t matched() const { return listener_.matched(); }
   /// Waits until at least `n` readers have matched; false on timeout.
   bool wait_for_readers(std::int32_t n, std::chrono::milliseconds timeout) const {
@@ -236,11 +240,68 @@ class Writer {
            ReturnCode_t::RETCODE_OK;
   }
   fdds::DataWriter* get() const { return writer_; }
+  /// True if samples are written into loaned shared memory (data sharing ON, plain type).
+  bool loans() const { return loans_; }
+  /// Samples written from a loan so far.
+  std::uint64_t loaned_writes() const { return loaned_writes_.load(std::memory_order_relaxed); }
 
- private:
+ protected:
+  WriterBase(Participant& p, const std::string& topic, EventCallback on_event)
+      : participant_(p), listener_(topic, std::move(on_event)) {
+    listener_.observe_matches(p.match_observer(topic));
+  }
+  ~WriterBase() { participant_.delete_writer(writer_); }
+  void create(fdds::Topic* topic, const std::string& profile) {
+    writer_ = participant_.create_writer(topic, profile, &listener_);
+    loans_ = writer_->get_qos().data_sharing().kind() == fdds::ON && writer_->get_type().is_plain();
+  }
+
   Participant& participant_;
   detail::WriterListener listener_;
   fdds::DataWriter* writer_ = nullptr;
+  bool loans_ = false;
+  std::atomic<std::uint64_t> loaned_writes_{0};
+};
+
+/// A typed writer of data type T (ImuSample, ImuStreamSample, NavSolution, AlignmentState).
+template <class T>
+class Writer : public WriterBase {
+ public:
+  Writer(Participant& p, const std::string& topic, const std::string& profile, EventCallback on_event = {})
+      : WriterBase(p, topic, std::move(on_event)) {
+    create(p.topic<T>(topic), profile);
+  }
+
+  /// Writes one sample; false if Fast DDS refused it (e.g. a reliable writer timed out).
+  bool write(const T& sample) {
+    if (loans_) return emplace([&](T& m) { m = sample; });
+    return writer_->write(const_cast<T*>(&sample));
+  }
+  /// Writes the sample `fill(T&)` sets (every member): with loans, built in the writer's shared
+  /// memory, so nothing is copied on the way to a data-sharing reader.
+  template <class Fill>
+  bool emplace(Fill&& fill) {
+    if (!loans_) {
+      T m{};
+      fill(m);
+      return writer_->write(&m);
+    }
+    void* p = nullptr;
+    const ReturnCode_t rc = writer_->loan_sample(p, fdds::DataWriter::LoanInitializationKind::ZERO_LOAN_INITIALIZATION);
+    if (rc != ReturnCode_t::RETCODE_OK) {
+      // The pool is exhausted (every slot still held by a reader): write a copy, as without loans.
+      T m{};
+      fill(m);
+      return writer_->write(&m);
+    }
+    fill(*static_cast<T*>(p));
+    if (!writer_->write(p)) {  // (write returns bool in 2.9)
+      writer_->discard_loan(p);
+      return false;
+    }
+    loaned_writes_.fetch_add(1, std::memory_order_relaxed);
+    return true;
+  }
 };
 
 /// A typed reader of T: every valid sample is handed to `on_sample` (on a Fast DDS thread).
@@ -257,6 +318,7 @@ class Reader : private detail::ReaderListenerBase {
     fdds::Topic* t = p.topic<T>(topic);
     reader_ = p.create_reader(filter.empty() ? static_cast<fdds::TopicDescription*>(t) : p.filtered_topic(t, filter),
                               profile, this);
+    loans_ = reader_->get_qos().data_sharing().kind() == fdds::ON && typename TypeSupportOf<T>::type().is_plain();
   }
   ~Reader() { participant_.delete_reader(reader_); }
   Reader(const Reader&) = delete;
@@ -269,9 +331,18 @@ class Reader : private detail::ReaderListenerBase {
     return detail::wait_until([&] { return matched() >= n; }, timeout);
   }
   fdds::DataReader* get() const { return reader_; }
+  /// True if samples are taken as loans from the writer's shared memory (data sharing ON, plain type).
+  bool loans() const { return loans_; }
+  /// Loaned samples handed on so far, and those the writer reused before they were read (lost).
+  std::uint64_t loaned_takes() const { return loaned_takes_.load(std::memory_order_relaxed); }
+  std::uint64_t overwritten() const { return overwritten_.load(std::memory_order_relaxed); }
 
  private:
   void on_data_available(fdds::DataReader* reader) override {
+    if (loans_) {
+      take_loaned(reader);
+      return;
+    }
     fdds::SampleInfo info;
     while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
@@ -280,10 +351,32 @@ class Reader : private detail::ReaderListenerBase {
     }
   }
 
+  void take_loaned(fdds::DataReader* reader) {
+    fdds::LoanableSequence<T> data;
+    fdds::SampleInfoSeq infos;
+    while (reader->take(data, infos) == ReturnCode_t::RETCODE_OK) {
+      for (fdds::LoanableCollection::size_type i = 0; i < infos.length(); ++i) {
+        if (!infos[i].valid_data) continue;
+        sample_ = data[i];
+        // A best-effort writer may have reused the slot while it was copied: then it is lost.
+        if (!reader->is_sample_valid(&data[i], &infos[i])) {
+          overwritten_.fetch_add(1, std::memory_order_relaxed);
+          continue;
+        }
+        loaned_takes_.fetch_add(1, std::memory_order_relaxed);
+        note_delivery(infos[i].publication_handle);
+        if (on_sample_) on_sample_(sample_, infos[i]);
+      }
+      reader->return_loan(data, infos);
+    }
+  }
+
   Participant& participant_;
   SampleCallback on_sample_;
   T sample_{};  // reused: no allocation per sample
   fdds::DataReader* reader_ = nullptr;
+  bool loans_ = false;
+  std::atomic<std::uint64_t> loaned_takes_{0}, overwritten_{0};
 };
 
 }  // namespace tadds::dds

@@ -4,6 +4,7 @@
 // field for field and writes it. No math here.
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include "tadds/core/types.hpp"
@@ -25,18 +26,24 @@ class MinsPublisher {
   Writer<tadds::NavSolution> writer_;
 };
 
+/// On a writer profile with data sharing ON (tadds.imu.zero_copy.writer) the SIMU publishes
+/// ImuStreamSample on its own topic (imu_stream_topic) from loaned samples; on any other, ImuSample
+/// on the keyed topic.
 class SimuPublisher {
  public:
   SimuPublisher(Participant& p, const std::string& topic, const std::string& profile, std::uint32_t sensor_id,
-                EventCallback on_event = {})
-      : sensor_id_(sensor_id), writer_(p, topic, profile, std::move(on_event)) {}
+                EventCallback on_event = {});
   bool publish(const core::ImuIncrement& s);
-  Writer<tadds::ImuSample>& writer() { return writer_; }
+  WriterBase& writer() { return keyed_ ? static_cast<WriterBase&>(*keyed_) : *stream_; }
   std::uint32_t sensor_id() const { return sensor_id_; }
+  /// The topic written: the keyed IMU topic, or this sensor's own.
+  const std::string& topic() const { return topic_; }
 
  private:
   std::uint32_t sensor_id_;
-  Writer<tadds::ImuSample> writer_;
+  std::string topic_;
+  std::unique_ptr<Writer<tadds::ImuSample>> keyed_;
+  std::unique_ptr<Writer<tadds::ImuStreamSample>> stream_;
 };
 
 }  // namespace tadds::dds

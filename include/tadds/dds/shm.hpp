@@ -12,6 +12,8 @@
 // nobody reads and the two never match. If some process's maps cannot be read (another user's; in
 // containers often PID 1), ports are left alone unless `ignore_unreadable_processes` (they are
 // reused by port number, so they do not pile up; the segments, named per participant, are removed).
+// Data-sharing segments (one per writer and reader of a data-sharing profile, no lock file) are
+// removed when no process maps them.
 #include <chrono>
 #include <string>
 
@@ -21,6 +23,7 @@ struct ShmCleanup {
   int ports = 0;         ///< stale ports removed (3 files each)
   int segments = 0;      ///< stale segments removed (2 files each)
   int orphan_ports = 0;  ///< ports without a lock file that no process maps (port file and mutex)
+  int data_sharing = 0;  ///< data-sharing segments (fast_datasharing_<GUID>) that no process maps
 };
 
 ShmCleanup clean_stale_shared_memory(std::chrono::seconds min_age = std::chrono::seconds(2),

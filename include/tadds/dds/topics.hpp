@@ -2,6 +2,7 @@
 // Topic names and the default QoS profile names of the tadds roles. Every name can be
 // overridden on the command line (--imu-topic, --qos-participant, ...) or through the structs.
 
+#include <cstdint>
 #include <string>
 
 namespace tadds::dds {
@@ -12,6 +13,13 @@ inline constexpr const char* kImuTopic = "tadds/imu";
 inline constexpr const char* kNavTopic = "tadds/nav";
 /// AlignmentState, keyed by sensor_id: the alignment estimate per SIMU.
 inline constexpr const char* kAlignmentTopic = "tadds/alignment";
+
+/// ImuStreamSample, unkeyed: one SIMU's increments on a topic of its own, "<imu topic>/<sensor_id>"
+/// (e.g. "tadds/imu/1"). Used instead of the keyed topic when the IMU profiles turn data sharing ON
+/// (tadds.imu.zero_copy): Fast DDS 2.9 shares data of unkeyed types only.
+inline std::string imu_stream_topic(const std::string& imu_topic, std::uint32_t sensor_id) {
+  return imu_topic + "/" + std::to_string(sensor_id);
+}
 
 struct TopicNames {
   std::string imu = kImuTopic;

@@ -34,6 +34,10 @@ struct TypeSupportOf<tadds::ImuSample> {
   using type = CheckedTypeSupport<tadds::ImuSamplePubSubType>;
 };
 template <>
+struct TypeSupportOf<tadds::ImuStreamSample> {
+  using type = CheckedTypeSupport<tadds::ImuStreamSamplePubSubType>;
+};
+template <>
 struct TypeSupportOf<tadds::NavSolution> {
   using type = CheckedTypeSupport<tadds::NavSolutionPubSubType>;
 };

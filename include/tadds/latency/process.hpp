@@ -50,7 +50,7 @@ class ChildProcess {
 
 /// The path of this executable (/proc/self/exe).
 
-/// Names of the Fast DDS files in `dir` (fastrtps_* and sem.fastrtps_*).
+/// Names of the Fast DDS files in `dir` (fastrtps_*, sem.fastrtps_* and the data-sharing segments fast_datasharing_*).
 std::set<std::string> fastdds_shm_files(const std::string& dir = "/dev/shm");
 
 /// Names of files in `dir` that a live process maps or holds open (from /proc/*/maps, /proc/*/fd).

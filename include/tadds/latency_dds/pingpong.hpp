@@ -3,7 +3,7 @@
 // the ping topic and a reader on the pong topic) and the echo (reader on ping, writer on pong)
 // for each type under test, plus what the report needs to know about QoS and transports.
 //
-// Types: the project's ImuSample, NavSolution and AlignmentState, and LatencyPing (the minimal
+// Types: the project's ImuSample, ImuStreamSample, NavSolution and AlignmentState, and LatencyPing (the minimal
 // unkeyed type of the plain Fast DDS baseline, padded to any serialized size). Every endpoint
 // is created from named profiles through tadds::dds::Participant; nothing here changes a QoS
 // value. A profile that cannot work with a type (data-sharing ON with a keyed or unbounded type)
@@ -33,9 +33,10 @@ struct TypeSupportOf<tadds::LatencyPing> {
 
 namespace latency {
 
-enum class TypeKind { imu, nav, alignment, ping };
+enum class TypeKind { imu, imu_stream, nav, alignment, ping };
 
-/// A type under test: "imu", "nav", "alignment" or "ping:N" (LatencyPing of N serialized bytes).
+/// A type under test: "imu", "imu_stream" (ImuStreamSample, the unkeyed per-sensor IMU type of the
+/// zero-copy profiles), "nav", "alignment" or "ping:N" (LatencyPing of N serialized bytes).
 struct TypeSpec {
   TypeKind kind = TypeKind::imu;
   std::size_t ping_bytes = 0;  ///< ping only: serialized size, 16 .. 16 + LATENCY_PING_MAX_PADDING
@@ -43,7 +44,7 @@ struct TypeSpec {
   std::string spec() const;        ///< "imu", "ping:88"
   std::string short_name() const;  ///< "ImuSample", "LatencyPing88"
   std::string idl_name() const;    ///< "tadds::ImuSample"
-  bool keyed() const { return kind != TypeKind::ping; }
+  bool keyed() const { return kind != TypeKind::ping && kind != TypeKind::imu_stream; }
   bool is_tadds_type() const { return kind != TypeKind::ping; }
   /// The project's default profile set for this type ("tadds.imu.low_latency", "tadds.nav", ...,
   /// as dds::ProfileNames); "" for ping.
