@@ -23,8 +23,10 @@ static int fail(const char* what, dds_return_t rc) {
 }
 
 int main(int argc, char** argv) {
-  if (argc != 5 && !(argc == 6 && strcmp(argv[5], "xcdr2") == 0)) {
-    fprintf(stderr, "usage: cyclone_echo imu|nav|alignment TOPIC COUNT DOMAIN [xcdr2]\n");
+  const int xcdr2_only = argc == 6 && strcmp(argv[5], "xcdr2") == 0;
+  const int best_effort = argc == 6 && strcmp(argv[5], "best_effort") == 0;
+  if (argc != 5 && !xcdr2_only && !best_effort) {
+    fprintf(stderr, "usage: cyclone_echo imu|imu_stream|nav|alignment TOPIC COUNT DOMAIN [xcdr2|best_effort]\n");
     return 1;
   }
   const dds_topic_descriptor_t* desc = NULL;
@@ -32,6 +34,9 @@ int main(int argc, char** argv) {
   if (strcmp(argv[1], "imu") == 0) {
     desc = &tadds_ImuSample_desc;
     size = sizeof(tadds_ImuSample);
+  } else if (strcmp(argv[1], "imu_stream") == 0) {
+    desc = &tadds_ImuStreamSample_desc;
+    size = sizeof(tadds_ImuStreamSample);
   } else if (strcmp(argv[1], "nav") == 0) {
     desc = &tadds_NavSolution_desc;
     size = sizeof(tadds_NavSolution);
@@ -55,15 +60,16 @@ int main(int argc, char** argv) {
   if (t_out < 0) return fail("create echo topic", t_out);
 
   /* Reader asks for the least (volatile), writer offers the most (transient local): both match
-   * every tadds profile of the same reliability. */
+   * every tadds profile of the same reliability (best_effort: the best-effort profiles). */
+  const dds_reliability_kind_t rel = best_effort ? DDS_RELIABILITY_BEST_EFFORT : DDS_RELIABILITY_RELIABLE;
   dds_qos_t* qr = dds_create_qos();
-  dds_qset_reliability(qr, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  dds_qset_reliability(qr, rel, DDS_SECS(1));
   dds_qset_history(qr, DDS_HISTORY_KEEP_ALL, 0);
   dds_qos_t* qw = dds_create_qos();
-  dds_qset_reliability(qw, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  dds_qset_reliability(qw, rel, DDS_SECS(1));
   dds_qset_history(qw, DDS_HISTORY_KEEP_ALL, 0);
   dds_qset_durability(qw, DDS_DURABILITY_TRANSIENT_LOCAL);
-  if (argc == 6) {
+  if (xcdr2_only) {
     const dds_data_representation_id_t xcdr2[] = {DDS_DATA_REPRESENTATION_XCDR2};
     dds_qset_data_representation(qw, 1, xcdr2);
   }
@@ -80,7 +86,7 @@ int main(int argc, char** argv) {
     dds_subscription_matched_status_t sm;
     dds_publication_matched_status_t pm;
     if (dds_get_subscription_matched_status(rd, &sm) == 0 && dds_get_publication_matched_status(wr, &pm) == 0 &&
-        sm.current_count > 0 && (pm.current_count > 0 || argc == 6))
+        sm.current_count > 0 && (pm.current_count > 0 || xcdr2_only))
       break;
     if (dds_time() > match_deadline) {
       fprintf(stderr, "cyclone_echo: no Fast DDS peer matched within 20 s\n");
@@ -110,7 +116,7 @@ int main(int argc, char** argv) {
   }
   /* Let the reliable writer deliver before the participant goes (xcdr2: stay matched a while, so
    * the reader can tell a writer that delivers nothing it can read). */
-  dds_sleepfor(argc == 6 ? DDS_SECS(4) : DDS_MSECS(500));
+  dds_sleepfor(xcdr2_only ? DDS_SECS(4) : DDS_MSECS(500));
   free(buf);
   dds_delete(pp);
   printf("cyclone_echo: echoed %d of %d\n", echoed, count);

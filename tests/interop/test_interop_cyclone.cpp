@@ -32,7 +32,8 @@ using namespace std::chrono_literals;
 /// The Cyclone echo peer as a child process, killed if still running at the end.
 class CyclonePeer {
  public:
-  CyclonePeer(const std::string& type, const std::string& topic, int count, bool xcdr2 = false) {
+  /// `option`: "" (reliable), "best_effort", or "xcdr2" (its writer offers only XCDR2).
+  CyclonePeer(const std::string& type, const std::string& topic, int count, const std::string& option = {}) {
     const std::string uri = std::string("CYCLONEDDS_URI=file://") + TADDS_CYCLONE_CONFIG;
     std::vector<std::string> env_s{uri};
     for (char** e = environ; *e != nullptr; ++e)
@@ -42,7 +43,7 @@ class CyclonePeer {
     envp.push_back(nullptr);
     std::vector<std::string> args_s{TADDS_CYCLONE_ECHO, type, topic, std::to_string(count),
                                     std::to_string(test::test_domain_id())};
-    if (xcdr2) args_s.emplace_back("xcdr2");
+    if (!option.empty()) args_s.push_back(option);
     std::vector<char*> argv;
     for (auto& s : args_s) argv.push_back(s.data());
     argv.push_back(nullptr);
@@ -88,7 +89,7 @@ class CyclonePeer {
 
 template <class T>
 void echo_through_cyclone(const std::string& type, const std::string& base, const std::string& wprof,
-                          const std::string& rprof, const std::vector<T>& samples) {
+                          const std::string& rprof, const std::vector<T>& samples, const std::string& option = {}) {
   const auto qos = dds::QosProfiles::load(test::source_qos_file());
   dds::Participant p(qos, dds::ProfileNames{}.participant, test::test_domain_id());
   const std::string topic = test::unique_topic(base);
@@ -99,7 +100,7 @@ void echo_through_cyclone(const std::string& type, const std::string& base, cons
     got.push_back(s);
   });
   dds::Writer<T> writer(p, topic, wprof);
-  CyclonePeer peer(type, topic, static_cast<int>(samples.size()));
+  CyclonePeer peer(type, topic, static_cast<int>(samples.size()), option);
   ASSERT_TRUE(peer.started());
   ASSERT_TRUE(writer.wait_for_readers(1, 20s)) << "Cyclone reader never matched the Fast DDS writer";
   ASSERT_TRUE(reader.wait_for_writers(1, 20s)) << "Cyclone writer never matched the Fast DDS reader";
@@ -138,6 +139,26 @@ TEST(InteropCyclone, ImuSample) {
   }
   echo_through_cyclone<tadds::ImuSample>("imu", dds::kImuTopic, "tadds.imu.reliable.writer",
                                          "tadds.imu.reliable.reader", in);
+}
+
+TEST(InteropCyclone, ImuStreamSampleFromTheZeroCopyProfilesReachesAnotherVendor) {
+  // A data-sharing writer serves a reader that cannot share (Cyclone DDS) through the transports,
+  // and a data-sharing reader takes the other vendor's samples the same way.
+  std::vector<tadds::ImuStreamSample> in;
+  for (int i = 0; i < 20; ++i) {
+    tadds::ImuStreamSample m;
+    m.sensor_id(11);
+    m.seq(static_cast<std::uint64_t>(i));
+    m.stamp_ns(5'000'000LL * (i + 1) + 123);
+    m.interval_ns(5'000'000);
+    m.dtheta_b({1e-5 * i, -2.5e-6, 3.75e-7});
+    m.dv_b({0.01, -0.02 * i, -0.04903325});
+    m.status(i % 2 ? tadds::IMU_STATUS_SIMULATED : 0);
+    in.push_back(m);
+  }
+  echo_through_cyclone<tadds::ImuStreamSample>("imu_stream", dds::imu_stream_topic(dds::kImuTopic, 11),
+                                               "tadds.imu.zero_copy.writer", "tadds.imu.zero_copy.reader", in,
+                                               "best_effort");
 }
 
 TEST(InteropCyclone, NavSolution) {
@@ -196,7 +217,7 @@ TEST(InteropCyclone, AWriterOfferingOnlyXcdr2MatchesDeliversNothingAndIsReported
   dds::Reader<tadds::ImuSample> reader(p, topic + "/echo", "tadds.imu.reliable.reader",
                                        [&](const tadds::ImuSample&, const dds::fdds::SampleInfo&) { ++got; });
   dds::Writer<tadds::ImuSample> writer(p, topic, "tadds.imu.reliable.writer");
-  CyclonePeer peer("imu", topic, 5, /*xcdr2=*/true);
+  CyclonePeer peer("imu", topic, 5, "xcdr2");
   ASSERT_TRUE(peer.started());
   ASSERT_TRUE(writer.wait_for_readers(1, 20s));
   ASSERT_TRUE(reader.wait_for_writers(1, 20s));
