@@ -285,6 +285,14 @@ TEST(EndToEnd, PipelineLatencyShortRunReportsPercentiles) {
     EXPECT_LE(std::stoul(m[2]) + std::stoul(m[3]), std::stoul(m[1])) << c.out;
     EXPECT_LE(std::stoul(m[3]), 1u) << c.out;
   }
+  // The zero-copy IMU profiles (data sharing, one topic per sensor) in the same harness.
+  const Cmd zc =
+      run("latency pipeline --duration 5 --warmup 2 --qos-imu-writer tadds.imu.zero_copy.writer --qos-imu-reader "
+          "tadds.imu.zero_copy.reader" +
+          dds_args());
+  ASSERT_EQ(zc.rc, 0) << zc.out;
+  EXPECT_NE(zc.out.find("p50"), std::string::npos) << zc.out;
+  EXPECT_NE(zc.out.find("unmatched 0"), std::string::npos) << zc.out;
 }
 
 // --breakdown: every state measured is split into stages from the two processes' stage times
