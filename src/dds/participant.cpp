@@ -201,6 +201,17 @@ fdds::TopicDescription* Participant::filtered_topic(fdds::Topic* topic, const st
   return cft;
 }
 
+void Participant::refuse_data_sharing_if_secure(int kind, const std::string& topic, const std::string& profile) const {
+  // Data sharing hands the samples over in files under /dev/shm that any local process of the
+  // user can map: outside the DDS-Security crypto and access control the participant was made for.
+  if (kind != fdds::ON || !(monitor_ || security_enabled(participant_->get_qos()))) return;
+  throw Error(fmt::format(
+      "topic '{}': profile '{}' turns data sharing ON on a DDS-Security participant; data sharing hands samples "
+      "over in shared memory, outside the security plugins' encryption and access control, so tadds refuses it: "
+      "use a profile without data sharing (for the IMU: tadds.imu.low_latency)",
+      topic, profile));
+}
+
 std::string Participant::data_sharing_hint(int kind, const std::string& type_name) const {
   if (kind != fdds::ON) return {};
   const fdds::TypeSupport t = participant_->find_type(type_name);
@@ -235,6 +246,7 @@ fdds::DataWriter* Participant::create_writer(fdds::Topic* topic, const std::stri
   fdds::DataWriterQos qos;
   if (publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
     throw Error(fmt::format("{}: Fast DDS has no data_writer profile '{}' loaded", profiles_.path(), profile));
+  refuse_data_sharing_if_secure(qos.data_sharing().kind(), topic->get_name(), profile);
   auto* w = publisher_->create_datawriter(topic, qos, listener, fdds::StatusMask::all());
   if (w == nullptr)
     throw Error(fmt::format("topic '{}': cannot create a writer with profile '{}' of {} (inconsistent QoS?{}{})",
@@ -251,6 +263,7 @@ fdds::DataReader* Participant::create_reader(fdds::TopicDescription* topic, cons
   fdds::DataReaderQos qos;
   if (subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
     throw Error(fmt::format("{}: Fast DDS has no data_reader profile '{}' loaded", profiles_.path(), profile));
+  refuse_data_sharing_if_secure(qos.data_sharing().kind(), topic->get_name(), profile);
   auto* r = subscriber_->create_datareader(topic, qos, listener, fdds::StatusMask::all());
   if (r == nullptr)
     throw Error(fmt::format("topic '{}': cannot create a reader with profile '{}' of {} (inconsistent QoS?{}{})",

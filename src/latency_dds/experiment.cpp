@@ -187,6 +187,10 @@ class CaseBuilder {
     const auto r = q_.reader(c.endpoints.reader_profile);
     const auto pq = q_.p.profiles().participant_qos(tr.participant_profile);
     c.skip_reason = incompatibility(ty, w, r);
+    if (c.skip_reason.empty() && w.data_sharing().kind() == fdds::ON && security_enabled(pq))
+      c.skip_reason =
+          "data-sharing ON on a DDS-Security participant: tadds refuses it (samples would pass in shared memory, "
+          "outside the security plugins)";
     if (c.skip_reason.empty() && tr.in_process && w.data_sharing().kind() == fdds::ON)
       c.skip_reason =
           "data-sharing is measured between processes only: in one process Fast DDS may deliver intra-process "

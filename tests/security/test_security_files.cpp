@@ -16,6 +16,7 @@
 #include "tadds/core/error.hpp"
 #include "tadds/dds/participant.hpp"
 #include "tadds/dds/security.hpp"
+#include "tadds/dds/topics.hpp"
 #include "test_util.hpp"
 
 namespace fs = std::filesystem;
@@ -195,6 +196,24 @@ TEST(SecurityFiles, ASecureProfileNeedsAnIdentityAndIsNeverOverridden) {
   tdds::Participant part(q, "tadds.participant.secure", test::test_domain_id());
   EXPECT_TRUE(part.secure());
   EXPECT_EQ(part.security_files().subject, "CN=mins,O=tadds,C=ZZ");
+}
+
+TEST(SecurityFiles, DataSharingProfilesAreRefusedOnASecureParticipant) {
+  // The zero-copy profiles would hand the IMU samples over in shared memory, past the crypto.
+  const auto q = profiles_with(pki().dir, "simu-1");
+  tdds::Participant part(q, "tadds.participant.secure", test::test_domain_id());
+  const std::string topic = tdds::imu_stream_topic(test::unique_topic("tadds/imu"), 1);
+  std::string msg =
+      error_of([&] { tdds::Writer<tadds::ImuStreamSample> w(part, topic, "tadds.imu.zero_copy.writer"); });
+  EXPECT_NE(msg.find(topic), std::string::npos) << msg;
+  EXPECT_NE(msg.find("tadds.imu.zero_copy.writer"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("data sharing ON on a DDS-Security participant"), std::string::npos) << msg;
+  msg = error_of([&] {
+    tdds::Reader<tadds::ImuStreamSample> r(part, topic, "tadds.imu.zero_copy.reader",
+                                           [](const tadds::ImuStreamSample&, const tdds::fdds::SampleInfo&) {});
+  });
+  EXPECT_NE(msg.find("tadds.imu.zero_copy.reader"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("DDS-Security"), std::string::npos) << msg;
 }
 
 TEST(SecurityFiles, CommonNameOfBothSubjectForms) {

@@ -138,6 +138,8 @@ class Participant {
 
  private:
   fdds::Topic* topic_impl(const std::string& name, fdds::TypeSupport type);
+  /// Throws when data sharing is ON (`kind`) on a secure participant (it would bypass the security).
+  void refuse_data_sharing_if_secure(int kind, const std::string& topic, const std::string& profile) const;
   /// Why creation failed, when data sharing is ON (`kind`) for a keyed type; "" otherwise.
   std::string data_sharing_hint(int kind, const std::string& type_name) const;
   void create_pub_sub();
