@@ -117,9 +117,10 @@ namespace {
 template <class T>
 T prototype(const TypeSpec& t);
 
-template <>
-tadds::ImuSample prototype(const TypeSpec&) {
-  tadds::ImuSample m;
+// ImuSample and ImuStreamSample have the same members.
+template <class Imu>
+Imu imu_prototype() {
+  Imu m;
   m.sensor_id(7);
   m.stamp_ns(1'000'000'000LL);
   m.interval_ns(5'000'000);
@@ -129,14 +130,13 @@ tadds::ImuSample prototype(const TypeSpec&) {
 }
 
 template <>
+tadds::ImuSample prototype(const TypeSpec&) {
+  return imu_prototype<tadds::ImuSample>();
+}
+
+template <>
 tadds::ImuStreamSample prototype(const TypeSpec&) {
-  tadds::ImuStreamSample m;
-  m.sensor_id(7);
-  m.stamp_ns(1'000'000'000LL);
-  m.interval_ns(5'000'000);
-  m.dtheta_b({1.2e-5, -3.4e-6, 5.6e-7});
-  m.dv_b({4.9e-2, 1.0e-3, -4.9e-2});
-  return m;
+  return imu_prototype<tadds::ImuStreamSample>();
 }
 
 template <>

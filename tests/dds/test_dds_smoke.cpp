@@ -69,19 +69,27 @@ class DdsSmoke : public ::testing::Test {
   dds::Participant participant_;
 };
 
-}  // namespace
-
-TEST_F(DdsSmoke, ImuSampleReliable) {
-  std::vector<tadds::ImuSample> in;
-  for (int i = 0; i < 50; ++i) {
+/// `n` increments at 200 Hz, every member varying.
+std::vector<core::ImuIncrement> increments(int n) {
+  std::vector<core::ImuIncrement> v;
+  for (int i = 0; i < n; ++i) {
     core::ImuIncrement s;
     s.stamp_ns = 5'000'000LL * (i + 1);
     s.dt_s = 0.005;
     s.dtheta_b_rad = core::Vec3(1e-5 * i, 2e-6, -3e-7);
     s.dv_b_mps = core::Vec3(0.5, -0.01 * i, -0.049);
     s.seq = static_cast<std::uint64_t>(i);
-    in.push_back(dds::to_msg(s, 3));
+    s.status = i == 7 ? 2u : 0u;
+    v.push_back(s);
   }
+  return v;
+}
+
+}  // namespace
+
+TEST_F(DdsSmoke, ImuSampleReliable) {
+  std::vector<tadds::ImuSample> in;
+  for (const auto& s : increments(50)) in.push_back(dds::to_msg(s, 3));
   const auto out = roundtrip(dds::kImuTopic, "tadds.imu.reliable.writer", "tadds.imu.reliable.reader", in);
   ASSERT_EQ(out.size(), in.size());
   for (std::size_t i = 0; i < in.size(); ++i) EXPECT_TRUE(out[i] == in[i]) << i;
@@ -119,16 +127,8 @@ TEST_F(DdsSmoke, ImuStreamSampleOnTheZeroCopyProfilesIsWrittenAndTakenAsLoans) {
   EXPECT_TRUE(writer.loans());
   EXPECT_TRUE(reader.loans());
   ASSERT_TRUE(writer.wait_for_readers(1, 10s));
-  std::vector<core::ImuIncrement> in;
-  for (int i = 0; i < 40; ++i) {
-    core::ImuIncrement s;
-    s.stamp_ns = 5'000'000LL * (i + 1);
-    s.dt_s = 0.005;
-    s.dtheta_b_rad = core::Vec3(1e-5 * i, 2e-6, -3e-7);
-    s.dv_b_mps = core::Vec3(0.5, -0.01 * i, -0.049);
-    s.seq = static_cast<std::uint64_t>(i);
-    s.status = i == 7 ? 2u : 0u;
-    in.push_back(s);
+  const std::vector<core::ImuIncrement> in = increments(40);
+  for (const auto& s : in) {
     ASSERT_TRUE(writer.emplace([&](tadds::ImuStreamSample& m) { dds::to_msg(s, 4, m); }));
     std::this_thread::sleep_for(1ms);
   }

@@ -124,10 +124,12 @@ void echo_through_cyclone(const std::string& type, const std::string& base, cons
 
 }  // namespace
 
-TEST(InteropCyclone, ImuSample) {
-  std::vector<tadds::ImuSample> in;
+/// 20 IMU samples of sensor 11 (ImuSample and ImuStreamSample have the same members).
+template <class Imu>
+std::vector<Imu> imu_samples() {
+  std::vector<Imu> in;
   for (int i = 0; i < 20; ++i) {
-    tadds::ImuSample m;
+    Imu m;
     m.sensor_id(11);
     m.seq(static_cast<std::uint64_t>(i));
     m.stamp_ns(5'000'000LL * (i + 1) + 123);
@@ -137,28 +139,20 @@ TEST(InteropCyclone, ImuSample) {
     m.status(i % 2 ? tadds::IMU_STATUS_SIMULATED : 0);
     in.push_back(m);
   }
+  return in;
+}
+
+TEST(InteropCyclone, ImuSample) {
   echo_through_cyclone<tadds::ImuSample>("imu", dds::kImuTopic, "tadds.imu.reliable.writer",
-                                         "tadds.imu.reliable.reader", in);
+                                         "tadds.imu.reliable.reader", imu_samples<tadds::ImuSample>());
 }
 
 TEST(InteropCyclone, ImuStreamSampleFromTheZeroCopyProfilesReachesAnotherVendor) {
   // A data-sharing writer serves a reader that cannot share (Cyclone DDS) through the transports,
   // and a data-sharing reader takes the other vendor's samples the same way.
-  std::vector<tadds::ImuStreamSample> in;
-  for (int i = 0; i < 20; ++i) {
-    tadds::ImuStreamSample m;
-    m.sensor_id(11);
-    m.seq(static_cast<std::uint64_t>(i));
-    m.stamp_ns(5'000'000LL * (i + 1) + 123);
-    m.interval_ns(5'000'000);
-    m.dtheta_b({1e-5 * i, -2.5e-6, 3.75e-7});
-    m.dv_b({0.01, -0.02 * i, -0.04903325});
-    m.status(i % 2 ? tadds::IMU_STATUS_SIMULATED : 0);
-    in.push_back(m);
-  }
   echo_through_cyclone<tadds::ImuStreamSample>("imu_stream", dds::imu_stream_topic(dds::kImuTopic, 11),
-                                               "tadds.imu.zero_copy.writer", "tadds.imu.zero_copy.reader", in,
-                                               "best_effort");
+                                               "tadds.imu.zero_copy.writer", "tadds.imu.zero_copy.reader",
+                                               imu_samples<tadds::ImuStreamSample>(), "best_effort");
 }
 
 TEST(InteropCyclone, NavSolution) {
