@@ -318,9 +318,10 @@ class Reader : private detail::ReaderListenerBase {
       : detail::ReaderListenerBase(topic, std::move(on_event)), participant_(p), on_sample_(std::move(on_sample)) {
     observe_matches(p.match_observer(topic));
     fdds::Topic* t = p.topic<T>(topic);
+    // Decided before the reader exists: its listener may run at once.
+    loans_ = p.data_sharing_on(ProfileKind::data_reader, profile) && typename TypeSupportOf<T>::type().is_plain();
     reader_ = p.create_reader(filter.empty() ? static_cast<fdds::TopicDescription*>(t) : p.filtered_topic(t, filter),
                               profile, this);
-    loans_ = reader_->get_qos().data_sharing().kind() == fdds::ON && typename TypeSupportOf<T>::type().is_plain();
   }
   ~Reader() { participant_.delete_reader(reader_); }
   Reader(const Reader&) = delete;
