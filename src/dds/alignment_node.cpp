@@ -159,11 +159,12 @@ struct AlignmentNode::Impl {
   std::unique_ptr<Reader<tadds::ImuSample>> imu_reader_;  ///< the keyed IMU topic, or (data sharing ON)
   std::map<std::uint32_t, std::unique_ptr<Reader<tadds::ImuStreamSample>>> imu_streams_;  ///< one per sensor
   std::set<std::uint32_t> stream_mismatch_logged_;  ///< per-sensor topics whose samples named another id
+  bool imu_per_sensor_ = false;  ///< per-sensor IMU topics (data sharing ON); set before the readers exist
   std::thread worker_;
 
   /// The topic sensor `id`'s samples come on.
   std::string imu_topic(std::uint32_t id) const {
-    return imu_streams_.empty() ? cfg_.topics.imu : imu_stream_topic(cfg_.topics.imu, id);
+    return imu_per_sensor_ ? imu_stream_topic(cfg_.topics.imu, id) : cfg_.topics.imu;
   }
   /// The instance handle a per-sensor topic's samples and deadline events carry (its topic has
   /// no key, so Fast DDS gives none): the sensor id in the handle's bytes.
@@ -299,7 +300,9 @@ AlignmentNode::Impl::~Impl() {
 
 void AlignmentNode::Impl::make_imu_readers() {
   fdds::DataReaderQos q;
-  if (participant_->data_sharing_on(ProfileKind::data_reader, cfg_.profiles.imu_reader)) {
+  // Before any IMU reader exists: every IMU sample the worker handles comes after it.
+  imu_per_sensor_ = participant_->data_sharing_on(ProfileKind::data_reader, cfg_.profiles.imu_reader);
+  if (imu_per_sensor_) {
     // Zero copy: one unkeyed topic per sensor aligned here (the topics are the content filter).
     const std::vector<std::uint32_t> ids = cfg_.sensor_ids.empty() ? cfg_.installation.sensor_ids() : cfg_.sensor_ids;
     for (std::uint32_t id : ids) {
