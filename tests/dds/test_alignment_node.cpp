@@ -588,7 +588,7 @@ TEST(AlignmentNode, BestEffortWithDroppedSamplesConvergesAndReportsGaps) {
   Sent sent;
   PublishPlan plan;
   plan.sent = &sent;
-  plan.speed = 50.0;
+  plan.speed = 20.0;  // as in DefaultImuProfileDeadlineIsKeptByTheNode: no loss beyond the dropped ones
   plan.skip_imu = [&](std::uint32_t, const core::ImuIncrement& m) {
     // Once, the link stalls for 60 ms of wall time (stamps continue): the 15 ms deadline is missed.
     if (m.stamp_ns == s_to_ns(50.0)) std::this_thread::sleep_for(60ms);
@@ -631,7 +631,9 @@ TEST(AlignmentNode, DefaultImuProfileDeadlineIsKeptByTheNode) {
   Sent sent;
   PublishPlan plan;
   plan.sent = &sent;
-  plan.speed = 50.0;  // 0.1 ms of wall time between SIMU samples; the deadline is 3 x dt_s = 15 ms
+  // 0.25 ms of wall time between SIMU samples (the deadline is 3 x dt_s = 15 ms): slow enough that a
+  // reader thread held off for 60 ms on a loaded 2-core machine loses nothing of its 256-sample history.
+  plan.speed = 20.0;
   plan.skip_imu = [&](std::uint32_t, const core::ImuIncrement& m) {
     if (m.stamp_ns == s_to_ns(50.0)) std::this_thread::sleep_for(60ms);  // the link stalls once
     return false;

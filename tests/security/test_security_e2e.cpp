@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <regex>
@@ -237,11 +238,23 @@ TEST(SecureIntruders, IdentitiesPublishingWhatTheirPermissionsDoNotGrantAreDenie
 }
 
 TEST(SecureIntruders, ASimuIdentityCannotPublishAnotherStationsSensor) {
-  const auto r = secured_run_with("wrong_sensor", [](const SecuredRun& s) {
-    return std::vector<Intruder>{{"simu2_as_1", "simu --speed 8 --sensor-id 1 --security " + s.pki.string() +
-                                                    " --identity simu-2 --qos-participant tadds.participant.secure_udp "
-                                                    "--qos-imu-writer tadds.imu.reliable.writer"}};
-  });
+  const auto scenario = [] {
+    return secured_run_with("wrong_sensor", [](const SecuredRun& s) {
+      return std::vector<Intruder>{{"simu2_as_1", "simu --speed 8 --sensor-id 1 --security " + s.pki.string() +
+                                                      " --identity simu-2 --qos-participant "
+                                                      "tadds.participant.secure_udp --qos-imu-writer "
+                                                      "tadds.imu.reliable.writer"}};
+    });
+  };
+  auto r = scenario();
+  // simu-2 is a valid identity: if it and the aligner are still not authenticated 10 s after
+  // discovery, Fast DDS 2.9.1 left their handshake stalled (a race of its own, docs/latency.md "A
+  // secure case that is never answered joins again"), and the intruder never reached the check
+  // under test. Then the scenario runs once more, saying so.
+  if (has(r.align_log, "(CN=simu-2,O=tadds,C=ZZ) (claimed CA CN=tadds identity CA,O=tadds,C=ZZ) not authenticated")) {
+    std::fprintf(stderr, "the simu-2 / align handshake stalled (Fast DDS 2.9.1): running the scenario again\n");
+    r = scenario();
+  }
   ASSERT_EQ(r.rc, 0) << r.out << r.align_log;
   expect_same_alignment(r.dir / "run" / "align_1.csv", offline_reference(r.dir));
   // DDS lets simu-2 publish the IMU topic (its permissions grant it) ...
