@@ -283,15 +283,11 @@ class Writer : public WriterBase {
   /// memory, so nothing is copied on the way to a data-sharing reader.
   template <class Fill>
   bool emplace(Fill&& fill) {
-    if (!loans_) {
-      T m{};
-      fill(m);
-      return writer_->write(&m);
-    }
     void* p = nullptr;
-    const ReturnCode_t rc = writer_->loan_sample(p, fdds::DataWriter::LoanInitializationKind::ZERO_LOAN_INITIALIZATION);
-    if (rc != ReturnCode_t::RETCODE_OK) {
-      // The pool is exhausted (every slot still held by a reader): write a copy, as without loans.
+    // Without a loan (copying profile, or the pool exhausted: every slot still held by a reader)
+    // the sample is built here and copied, as any write.
+    if (!loans_ || writer_->loan_sample(p, fdds::DataWriter::LoanInitializationKind::ZERO_LOAN_INITIALIZATION) !=
+                       ReturnCode_t::RETCODE_OK) {
       T m{};
       fill(m);
       return writer_->write(&m);
