@@ -133,6 +133,8 @@ class PipelineRun {
         ++unmatched_;
       } else if (m.stamp_ns() >= core::s_to_ns(o_.warmup_s)) {
         lat_ns_.push_back(static_cast<double>(t - it->second) - m.denoise_delay_s() * 1e9);
+        const auto c = called_.find(m.stamp_ns());
+        if (c != called_.end()) call_ns_.push_back(static_cast<double>(t - c->second) - m.denoise_delay_s() * 1e9);
         if (o_.breakdown) received_[m.stamp_ns()] = t;
       }
     }
@@ -220,7 +222,7 @@ class PipelineRun {
         // and a sample published late cannot make the delay-subtracted figure negative.
         std::lock_guard<std::mutex> lk(mu_);
         sent_[imu[k].stamp_ns] = std::chrono::duration_cast<std::chrono::nanoseconds>(due.time_since_epoch()).count();
-        if (o_.breakdown) called_[imu[k].stamp_ns] = now_ns();
+        called_[imu[k].stamp_ns] = now_ns();
       }
       last = imu[k].stamp_ns;
       simu.publish(imu[k++]);
@@ -327,11 +329,12 @@ class PipelineRun {
   }
 
   int report() {
-    std::vector<double> v;
+    std::vector<double> v, vc;
     std::uint64_t n_states = 0, n_unmatched = 0, n_at_stop = 0;
     {
       std::lock_guard<std::mutex> lk(mu_);
       v = lat_ns_;
+      vc = call_ns_;
       n_states = states_;
       n_unmatched = unmatched_;
       n_at_stop = at_stop_;
@@ -351,10 +354,17 @@ class PipelineRun {
         "  states {} (measured {}, unmatched {}, published on the stop request {}), denoiser delay subtracted "
         "{:.3f} s, publisher max lateness {:.2f} ms\n",
         n_states, s.count, n_unmatched, n_at_stop, denoise_delay_s_, max_late_s_ * 1e3);
-    std::cout << fmt::format(
-        "  latency [us]: min {:.0f}  p50 {:.0f}  p90 {:.0f}  p99 {:.0f}  p99.9 {:.0f}  max {:.0f}  mean {:.0f}  stdev "
-        "{:.0f}\n",
-        us(s.min), us(s.p50), us(s.p90), us(s.p99), us(s.p999), us(s.max), us(s.mean), us(s.stdev));
+    const auto line = [&](const char* what, const tadds::latency::Summary& x) {
+      std::cout << fmt::format(
+          "  {} [us]: min {:.0f}  p50 {:.0f}  p90 {:.0f}  p99 {:.0f}  p99.9 {:.0f}  max {:.0f}  mean {:.0f}  stdev "
+          "{:.0f}\n",
+          what, us(x.min), us(x.p50), us(x.p90), us(x.p99), us(x.p999), us(x.max), us(x.mean), us(x.stdev));
+    };
+    line("latency", s);
+    // The same states from the publish call: without the publisher's own wake-up to its due time
+    // (a SIMU driver publishes when its sample is ready; this harness wakes to a schedule).
+    const auto sc = tadds::latency::summarize(vc, "pipeline latency from the publish call");
+    line("from the publish call", sc);
     const nlohmann::json stages = o_.breakdown ? breakdown() : nlohmann::json();
     if (!o_.out_dir.empty()) {
       std::filesystem::create_directories(o_.out_dir);
@@ -373,7 +383,8 @@ class PipelineRun {
                           {"states", n_states},
                           {"states_published_on_stop", n_at_stop},
                           {"denoise_delay_s", denoise_delay_s_},
-                          {"latency_ns", tadds::latency::to_json(s)}};
+                          {"latency_ns", tadds::latency::to_json(s)},
+                          {"latency_from_publish_call_ns", tadds::latency::to_json(sc)}};
       if (o_.breakdown) j["breakdown"] = stages;
       core::write_file_atomic((std::filesystem::path(o_.out_dir) / "pipeline_summary.json").string(), j.dump(2) + "\n",
                               "summary");
@@ -389,13 +400,15 @@ class PipelineRun {
   std::unique_ptr<dds::AlignmentNode> node_;
   std::mutex mu_;
   std::condition_variable cv_;
-  std::unordered_map<core::TimeNs, std::int64_t> sent_;  // IMU stamp -> intended publication time
-  // --breakdown: IMU stamp -> publish() called; state stamp -> received; the node's stage times
-  std::unordered_map<core::TimeNs, std::int64_t> called_;
+  std::unordered_map<core::TimeNs, std::int64_t> sent_;    // IMU stamp -> intended publication time
+  std::unordered_map<core::TimeNs, std::int64_t> called_;  // IMU stamp -> publish() called
+  // --breakdown: state stamp -> received; the node's stage times
+
   std::map<core::TimeNs, std::int64_t> received_;
   std::unordered_map<core::TimeNs, dds::StageTimes> stages_;
   std::string stage_path_;
-  std::vector<double> lat_ns_;
+  std::vector<double> lat_ns_;   // from the due time
+  std::vector<double> call_ns_;  // from the publish call
   std::uint64_t states_ = 0, unmatched_ = 0, at_stop_ = 0;
   bool stopping_ = false;
   double denoise_delay_s_ = 0.0;

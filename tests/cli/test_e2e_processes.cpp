@@ -309,7 +309,7 @@ TEST(EndToEnd, PipelineLatencyBreakdownAddsUpToTheTotal) {
     const std::size_t measured = j.at("latency_ns").at("count");
     EXPECT_GT(measured, 20u) << placement;
     EXPECT_EQ(b.at("states_joined").get<std::size_t>(), measured) << placement;
-    double sum_of_means = 0.0;
+    double sum_of_means = 0.0, release_mean = 0.0;
     std::vector<std::string> names;
     for (const auto& st : b.at("stages")) {
       const std::string name = st.at("stage");
@@ -317,9 +317,15 @@ TEST(EndToEnd, PipelineLatencyBreakdownAddsUpToTheTotal) {
       EXPECT_EQ(st.at("ns").at("count").get<std::size_t>(), measured) << name;
       EXPECT_GE(st.at("ns").at("min").get<double>(), 0.0) << placement << " " << name;
       if (name[0] != '(') sum_of_means += st.at("ns").at("mean").get<double>();  // "(...)": within another
+      if (name == "release") release_mean = st.at("ns").at("mean").get<double>();
     }
     EXPECT_EQ(names, (std::vector<std::string>{"release", "imu_trip", "queue", "mins_wait", "filter", "state_trip",
                                                "(write call)"}));
     EXPECT_NEAR(sum_of_means, j.at("latency_ns").at("mean").get<double>(), 1.0) << placement;
+    // The figure from the publish call is the same states without the publisher's release.
+    const auto& from_call = j.at("latency_from_publish_call_ns");
+    EXPECT_EQ(from_call.at("count").get<std::size_t>(), measured) << placement;
+    EXPECT_NEAR(from_call.at("mean").get<double>(), j.at("latency_ns").at("mean").get<double>() - release_mean, 1.0)
+        << placement;
   }
 }
