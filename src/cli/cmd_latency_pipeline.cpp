@@ -403,7 +403,6 @@ class PipelineRun {
   std::unordered_map<core::TimeNs, std::int64_t> sent_;    // IMU stamp -> intended publication time
   std::unordered_map<core::TimeNs, std::int64_t> called_;  // IMU stamp -> publish() called
   // --breakdown: state stamp -> received; the node's stage times
-
   std::map<core::TimeNs, std::int64_t> received_;
   std::unordered_map<core::TimeNs, dds::StageTimes> stages_;
   std::string stage_path_;
