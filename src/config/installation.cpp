@@ -169,6 +169,17 @@ void validate_filter(const FilterSettings& f, double rate_hz, const std::string&
 
 }  // namespace
 
+void check_vibration_states(const StationSpec& s) {
+  if (!s.filter.vibration_states) return;
+  const auto model = model_choice(s.filter.model).model;
+  const auto no = [](const std::string& why) { throw Error("filter.vibration_states: on needs " + why); };
+  if (model != pipeline::StateModel::kVAtt24 && model != pipeline::StateModel::kVAtt30)
+    no(fmt::format("a model with the second-order ζ_flex block (vatt24, vatt30), not {}", s.filter.model));
+  if (!s.flexure.rigid()) no("a rigid structure (that block is the wing's flexure on a flexible one)");
+  if (s.vibration.angular.empty()) no("an angular mode in structure.vibration.angular (the mode it carries)");
+  if (s.filter.att_match_mean) no("att_match: point (the interval mean's lag model is the flexure's)");
+}
+
 void Installation::validate() const {
   const std::string src = "installation " + source;
   const auto check = [&](bool ok, const std::string& where, const std::string& key, double v_file, Limit l) {
@@ -231,6 +242,11 @@ void Installation::validate() const {
     } catch (const Error& e) {
       throw Error(src + ": " + e.what());
     }
+    try {
+      check_vibration_states(s);
+    } catch (const Error& e) {
+      throw Error(fmt::format("{}: {}: {}", src, at, e.what()));
+    }
   }
 }
 
@@ -244,6 +260,7 @@ const std::vector<std::string> kFilterKeys = {"model",
                                               "denoise",
                                               "match_noise",
                                               "att_match",
+                                              "vibration_states",
                                               "vel_rate_hz",
                                               "att_rate_hz",
                                               "propagation_step_s",
@@ -308,6 +325,13 @@ class InstallationReader {
       if (m != "point" && m != "mean")
         r_.fail(n["att_match"], YamlReader::join(p, "att_match"), fmt::format("att_match '{}': one of point, mean", m));
       f.att_match_mean = m == "mean";
+    }
+    if (n["vibration_states"]) {
+      const std::string m = r_.get_string(n, p, "vibration_states", "");
+      if (m != "off" && m != "on")
+        r_.fail(n["vibration_states"], YamlReader::join(p, "vibration_states"),
+                fmt::format("vibration_states '{}': one of off, on", m));
+      f.vibration_states = m == "on";
     }
     if (n["denoise"]) {
       try {
@@ -520,6 +544,7 @@ void emit_filter(YAML::Emitter& e, const FilterSettings& f) {
   if (f.denoise) e << YAML::Key << "denoise" << YAML::Value << to_string(*f.denoise);
   if (f.match_noise_measured) e << YAML::Key << "match_noise" << YAML::Value << "measured";
   if (f.att_match_mean) e << YAML::Key << "att_match" << YAML::Value << "mean";
+  if (f.vibration_states) e << YAML::Key << "vibration_states" << YAML::Value << "on";
   e << YAML::Key << "vel_rate_hz" << YAML::Value << f.vel_rate_hz;
   e << YAML::Key << "att_rate_hz" << YAML::Value << f.att_rate_hz;
   e << YAML::Key << "propagation_step_s" << YAML::Value << f.propagation_step_s;

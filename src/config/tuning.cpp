@@ -189,6 +189,27 @@ filter::FilterConfig filter_config(const StationSpec& s, const MinsSpec& mins, p
     c.init_flex_rate_sigma_b_radps[ax] = beta * sig;
   }
 
+  // filter.vibration_states (a rigid structure): the ζ_flex block carries the first angular
+  // vibration mode instead, ζ̈ = −ω² ζ − 2ξω ζ̇ + η with ω = 2πf, the mode's ξ and q = 4ξω³σ²
+  // (stationary ζ 1σ = σ, ζ̇ 1σ = ωσ); the mode then leaves R and the φ(0) vibration term (it is
+  // in ζ_flex(0), part of φ(0)). Why: the attitude match's samples of a resonance are correlated
+  // (for 8 Hz, ξ = 0.1 at 20 Hz their spectrum at zero frequency is 0.16 of white samples of the
+  // same variance), so as white R the slow states' σ comes out too large (docs/results.md).
+  check_vibration_states(s);
+  StationSpec s_r = s;  // the station as R sees it
+  if (s.filter.vibration_states) {
+    const VibrationMode& m = s.vibration.angular.front();
+    const double w = 2.0 * M_PI * m.frequency_hz;
+    for (int ax = 0; ax < 3; ++ax) {
+      const double sig = std::max(m.sigma[ax], units::arcmin(0.01));
+      c.process.flex2_beta_per_s[ax] = w;
+      c.process.flex2_damping[ax] = m.damping;
+      c.process.flex2_noise_radps2_rthz[ax] = std::sqrt(4.0 * m.damping * w * w * w * sq(sig));
+      c.init_flex_rate_sigma_b_radps[ax] = w * sig;
+    }
+    s_r.vibration.angular.erase(s_r.vibration.angular.begin());
+  }
+
   // 30 states: the linear flexure r_f as a critically damped second-order process with the
   // structure's (3rd-order) σ_r and σ_ṙ: β_r = σ_ṙ/σ_r, q_r = 4β_r³σ_r². What matters to the
   // velocity match is kept: ṙ_f is bounded in its integral (r_f), unlike the white noise of R_v
@@ -212,6 +233,7 @@ filter::FilterConfig filter_config(const StationSpec& s, const MinsSpec& mins, p
   // ζ_flex(0): the flexure's σ (part of φ(0) in every model); a model with a flexure state but an
   // axis without flexure keeps a token 0.01′ so that P0 stays positive definite.
   c.init_flex_sigma_b_rad = fx.angular_sigma_rad;
+  if (s.filter.vibration_states) c.init_flex_sigma_b_rad = s.vibration.angular.front().sigma;
   if (model == pipeline::StateModel::kVAtt21 || flex2)
     c.init_flex_sigma_b_rad = c.init_flex_sigma_b_rad.cwiseMax(units::arcmin(0.01));
   c.init_att_extra_sigma_n_rad =
@@ -223,8 +245,8 @@ filter::FilterConfig filter_config(const StationSpec& s, const MinsSpec& mins, p
     c.vel_meas_sigma_a_mps[ax] = std::sqrt(rv[ax] + sq(mins.velocity_noise_mps) + sq(0.001));
   }
   c.init_vel_sigma_n_mps = Vec3::Constant(std::sqrt(c.vel_meas_sigma_a_mps.squaredNorm() / 3.0 + sq(0.01)));
-  c.init_att_vib_sigma_b_rad = angular_vibration_variance(s).cwiseSqrt();  // ζ_vib(0), part of φ(0)
-  Vec3 ra = angular_vibration_mean_variance(s, att_mean_samples(s));
+  c.init_att_vib_sigma_b_rad = angular_vibration_variance(s_r).cwiseSqrt();  // ζ_vib(0), part of φ(0)
+  Vec3 ra = angular_vibration_mean_variance(s_r, att_mean_samples(s));
   if (model == pipeline::StateModel::kVAtt18) {
     for (int ax = 0; ax < 3; ++ax) {
       const double sig = fx.angular_sigma_rad[ax];

@@ -26,6 +26,7 @@ config::StationSpec station_of(const MonteCarloConfig& cfg, const VariantSpec& v
   if (v.denoise) st.filter.denoise = v.denoise;
   if (v.match_noise_measured) st.filter.match_noise_measured = *v.match_noise_measured;
   if (v.att_match_mean) st.filter.att_match_mean = *v.att_match_mean;
+  if (v.vibration_states) st.filter.vibration_states = *v.vibration_states;
   if (cfg.settings) cfg.settings(st.filter);
   return st;
 }
@@ -72,7 +73,10 @@ void run_variant(const MonteCarloConfig& cfg, const VariantSpec& v, const sim::S
     last = e.stamp_ns;
     const double t = core::ns_to_s(e.stamp_ns - t0);
     const pipeline::FilterSnapshot s = a.snapshot();
-    const sim::SimuTruthSample tr = sr.simu_truth_at(cfg.station, t);
+    sim::SimuTruthSample tr = sr.simu_truth_at(cfg.station, t);
+    // With the vibration mode in the ζ_flex block the model's total ζ is static + vibration: the
+    // true mounting of that instant, vibration included.
+    if (st.filter.vibration_states) tr.zeta_flex_rad += tr.zeta_vib_rad;
     const core::Mat3 C = tr.q_bn.toRotationMatrix();
     const Vec3 phi = core::dcm_to_rotvec(C * s.nav.q_bn.toRotationMatrix().transpose());
     const Vec3 zeta_true = tr.zeta_stat_rad + tr.zeta_flex_rad;
@@ -140,10 +144,13 @@ VariantSpec variant_spec(const std::string& name) {
       v.match_noise_measured = value == "measured";
     } else if (key == "att_match" && (value == "point" || value == "mean")) {
       v.att_match_mean = value == "mean";
+    } else if (key == "vibration_states" && (value == "off" || value == "on")) {
+      v.vibration_states = value == "on";
     } else {
       throw Error("variant '" + name +
                   "': after the model only +denoise=off|on|auto, "
-                  "+match_noise=installation|measured and +att_match=point|mean are accepted");
+                  "+match_noise=installation|measured, +att_match=point|mean and +vibration_states=off|on are "
+                  "accepted");
     }
     at = next;
   }

@@ -44,16 +44,18 @@ Vec3 omega_in(const Truth& t, const Vec3& v) {
 ProcessNoise flexure_params() {
   ProcessNoise q;
   q.flex2_beta_per_s = Vec3(6.7, 3.0, 1.2);
+  q.flex2_damping = Vec3(1.0, 0.1, 0.5);  // the flexure's critically damped ζ and two resonances
   q.lever_flex_beta_per_s = Vec3(2.5, 4.0, 0.8);
   return q;
 }
 
 /// ẋ = v, v̇ = −β² x − 2β v per axis (the critically damped second-order flexure).
 template <class L>
-void second_order_rate(StateVec<L>& r, const StateVec<L>& x, int xo, int vo, const Vec3& beta) {
+void second_order_rate(StateVec<L>& r, const StateVec<L>& x, int xo, int vo, const Vec3& beta,
+                       const Vec3& xi = Vec3::Ones()) {
   for (int i = 0; i < 3; ++i) {
     r(xo + i) = x(vo + i);
-    r(vo + i) = -beta[i] * beta[i] * x(xo + i) - 2.0 * beta[i] * x(vo + i);
+    r(vo + i) = -beta[i] * beta[i] * x(xo + i) - 2.0 * xi[i] * beta[i] * x(vo + i);
   }
 }
 
@@ -76,7 +78,8 @@ StateVec<L> error_rate(const Truth& t, const StateVec<L>& x) {
   r.template segment<3>(L::kDv) = vtdot - vdot;
   r.template segment<3>(L::kPhi) = -tadds::filter::so3::right_jacobian_inv(phi) * vee(Edot * E.transpose());
   const ProcessNoise q = flexure_params();
-  if constexpr (kHasFlexRate<L>) second_order_rate<L>(r, x, L::kZetaFlex, L::kZetaFlexRate, q.flex2_beta_per_s);
+  if constexpr (kHasFlexRate<L>)
+    second_order_rate<L>(r, x, L::kZetaFlex, L::kZetaFlexRate, q.flex2_beta_per_s, q.flex2_damping);
   if constexpr (kHasLeverFlex<L>) second_order_rate<L>(r, x, L::kLeverFlex, L::kLeverFlexRate, q.lever_flex_beta_per_s);
   return r;
 }
@@ -243,6 +246,35 @@ TEST(ProcessModel, SecondOrderFlexureDiscretisationMatchesExpmAndVanLoan) {
   q.lever_flex_noise_mps2_rthz = Vec3(0.05, 0.02, 0.1);
   expect_discretisation_matches_expm_and_van_loan<LayoutVAtt24>(q, {Vec3::Zero()});
   expect_discretisation_matches_expm_and_van_loan<LayoutVAtt30>(q, {Vec3::Zero()});
+}
+
+TEST(ProcessModel, ResonantFlexureDiscretisationMatchesExpmAndVanLoan) {
+  ProcessNoise q = flexure_params();
+  q.accel_mps2_rthz = Vec3::Constant(50 * tadds::units::kMicroGPerRtHz_mps2rtHz);
+  q.gyro_radps_rthz = Vec3::Constant(1.8 * tadds::units::kDegPerHourRtHz_radpsrtHz);
+  q.flex2_noise_radps2_rthz = Vec3(2e-3, 1e-3, 5e-4);
+  q.flex2_beta_per_s = Vec3(50.3, 20.0, 3.0);
+  q.flex2_damping = Vec3(0.1, 0.05, 2.0);
+  q.lever_flex_noise_mps2_rthz = Vec3(0.05, 0.02, 0.1);
+  expect_discretisation_matches_expm_and_van_loan<LayoutVAtt24>(q, {Vec3::Zero()});
+  expect_discretisation_matches_expm_and_van_loan<LayoutVAtt30>(q, {Vec3::Zero()});
+}
+
+TEST(ProcessModel, ResonantStepKeepsTheStationaryCovariance) {
+  // ζ̈ = −ω² ζ − 2ξω ζ̇ + η: P∞ = diag(q/(4ξω³), q/(4ξω)).
+  for (double w : {2 * M_PI * 8.0, 2 * M_PI * 20.0})
+    for (double xi : {0.05, 0.1, 0.7, 1.0, 1.5})
+      for (double dt : {1e-4, 0.005, 0.02}) {
+        const double q = 1e-6;
+        const Flex2Step st = Flex2Step::of_damped(w, xi, q, dt);
+        Eigen::Matrix2d p = Eigen::Matrix2d::Zero();
+        p(0, 0) = q / (4 * xi * w * w * w);
+        p(1, 1) = q / (4 * xi * w);
+        const Eigen::Matrix2d p1 = st.phi * p * st.phi.transpose() + st.qd;
+        EXPECT_LT(std::fabs(p1(0, 0) / p(0, 0) - 1), 1e-9) << w << " " << xi << " " << dt;
+        EXPECT_LT(std::fabs(p1(1, 1) / p(1, 1) - 1), 1e-9) << w << " " << xi << " " << dt;
+        EXPECT_LT(std::fabs(p1(0, 1)) / std::sqrt(p(0, 0) * p(1, 1)), 1e-9) << w << " " << xi << " " << dt;
+      }
 }
 
 TEST(ProcessModel, SecondOrderStepKeepsTheStationaryCovariance) {

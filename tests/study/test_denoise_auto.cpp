@@ -12,6 +12,8 @@
 #include <fstream>
 #include <string>
 
+#include "tadds/config/installation.hpp"
+#include "tadds/core/error.hpp"
 #include "tadds/core/units.hpp"
 #include "tadds/study/montecarlo.hpp"
 
@@ -191,4 +193,76 @@ TEST(MatchNoise, TheIntervalMeanMatchDoesNotAliasAVibrationAtTheMatchRate) {
   EXPECT_GT(worst_point, 1.5);
   EXPECT_LT(worst_mean, 1.4);
   EXPECT_LT(mean.rms.norm(), 0.6 * point.rms.norm());  // and more accurate
+}
+
+namespace {
+
+/// The regime map's rigid-wing cell "motion inside, 10×" (scripts/regime-map.py: angular 8 Hz,
+/// ξ = 0.1, 2′; linear 4 Hz, ξ = 0.1, 200 mg), both modes stated in the installation.
+sim::Scenario declared_motion_inside_cell() {
+  const std::string base = ::testing::TempDir() + "/tadds_vibstates_" + std::to_string(::getpid());
+  const std::string vib =
+      "vibration: {angular: [{frequency_hz: 8.0, damping: 0.1, sigma_arcmin: 2}], linear: [{frequency_hz: 4.0, "
+      "damping: 0.1, sigma_mg: 200}]}";
+  std::ofstream(base + "_inst.yaml")
+      << "name: rigid_vibrating\nstations:\n  - sensor_id: 1\n    name: wing_pylon\n"
+      << "    rate_hz: 200\n    lever_arm_m: [-2.0, 4.5, 0.5]\n    lever_arm_sigma_m: 0.02\n"
+      << "    mounting_rpy_deg: [0, 0, 0]\n    mounting_sigma_deg: 1.0\n"
+      << "    grade: {accel_bias_ug: 200, accel_noise_ug_rthz: 50, gyro_bias_dph: 1.0, "
+         "gyro_noise_dph_rthz: 1.8}\n"
+      << "    structure: {model: rigid, " << vib << "}\n";
+  std::ofstream(base + ".yaml") << "name: cell\ninstallation: " << base << "_inst.yaml\n"
+                                << "truth:\n  - sensor_id: 1\n    misalignment_deg: [0.5, 1.0, 1.0]\n"
+                                << "    structure: {model: rigid, " << vib << "}\n";
+  sim::Scenario sc = sim::load_scenario(base + ".yaml");
+  std::remove((base + ".yaml").c_str());
+  std::remove((base + "_inst.yaml").c_str());
+  return sc;
+}
+
+}  // namespace
+
+TEST(VibrationStates, AResonanceCarriedAsStatesGivesTheBoresightAnHonestSigma) {
+  // As white attitude-match noise the 8 Hz mode's samples at 20 Hz look more independent than they
+  // are, and the slow states' σ comes out too large (ζ_stat RMS/σ 0.52–0.93 at 90 s, 30 runs);
+  // carried as the ζ_flex block's resonance the boresight's and φ's σ are within the band, and
+  // both are at least as accurate.
+  const Cell cell = run_cell(declared_motion_inside_cell(), {"vatt30", "vatt30+vibration_states=on"}, 30);
+  const std::size_t end = cell.r.runs[0][0].t_s.size() - 1;
+  for (Quantity q : {Quantity::kZetaStat, Quantity::kPhi}) {
+    const AxisStats white = stats_at(cell.r, 0, q, end);
+    const AxisStats states = stats_at(cell.r, 1, q, end);
+    for (int a = 0; a < 3; ++a) {  // 30 runs: an RMS within about ±13 % (1σ)
+      EXPECT_GT(states.rms[a] / states.sigma[a], 0.7) << static_cast<int>(q) << " axis " << a;
+      EXPECT_LT(states.rms[a] / states.sigma[a], 1.4) << static_cast<int>(q) << " axis " << a;
+      EXPECT_LT(states.rms[a], 1.05 * white.rms[a]) << static_cast<int>(q) << " axis " << a;
+    }
+  }
+}
+
+TEST(VibrationStates, RefusedWhereTheBlockIsTheFlexureOrNoModeIsStated) {
+  config::StationSpec st = declared_motion_inside_cell().installation.stations.front();
+  st.filter.model = "vatt30";
+  st.filter.vibration_states = true;
+  EXPECT_NO_THROW(config::check_vibration_states(st));
+  const auto refused = [](config::StationSpec s, const std::string& why) {
+    try {
+      config::check_vibration_states(s);
+      ADD_FAILURE() << "accepted: " << why;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  };
+  config::StationSpec v = st;
+  v.filter.model = "vatt";
+  refused(v, "vatt24, vatt30");
+  config::StationSpec f = st;
+  f.flexure.angular_sigma_rad = core::Vec3::Constant(1e-3);
+  refused(f, "a rigid structure");
+  config::StationSpec n = st;
+  n.vibration.angular.clear();
+  refused(n, "an angular mode");
+  config::StationSpec m = st;
+  m.filter.att_match_mean = true;
+  refused(m, "att_match: point");
 }

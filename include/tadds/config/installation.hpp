@@ -83,12 +83,16 @@ struct FilterSettings {
   /// match interval (every SIMU sample of it) instead of at its last sample (`point`).
   bool att_match_mean = false;
   bool match_noise_measured = false;  ///< `match_noise: measured`: R follows the data's vibration (else `installation`)
-  double vel_rate_hz = 5.0;           ///< velocity-matching rate (0: off)
-  double att_rate_hz = 20.0;          ///< attitude-matching rate (0: off; V has none)
-  double propagation_step_s = 0.02;   ///< covariance propagation step (0: every SIMU sample)
-  double output_rate_hz = 10.0;       ///< estimates per second of SIMU time (0: on health changes only)
-  double vel_gate_nis = 21.107516;    ///< χ²(3) gate on the velocity NIS (1 − 1e-4)
-  double att_gate_nis = 21.107516;    ///< χ²(3) gate on the attitude NIS
+  /// `vibration_states: on`: the structure's first angular vibration mode is carried as states (the
+  /// second-order ζ_flex block of vatt24/vatt30 as that resonance) instead of as attitude-match
+  /// noise. A rigid structure only (the block is the wing's flexure otherwise), point matching.
+  bool vibration_states = false;
+  double vel_rate_hz = 5.0;                    ///< velocity-matching rate (0: off)
+  double att_rate_hz = 20.0;                   ///< attitude-matching rate (0: off; V has none)
+  double propagation_step_s = 0.02;            ///< covariance propagation step (0: every SIMU sample)
+  double output_rate_hz = 10.0;                ///< estimates per second of SIMU time (0: on health changes only)
+  double vel_gate_nis = 21.107516;             ///< χ²(3) gate on the velocity NIS (1 − 1e-4)
+  double att_gate_nis = 21.107516;             ///< χ²(3) gate on the attitude NIS
   std::uint32_t max_consecutive_rejects = 10;  ///< then an update is forced through the gate
   double mins_wait_s = 1.0;      ///< SIMU data waits this long [s of SIMU time] for MINS data, then coasts
   double imu_max_fill_s = 0.25;  ///< SIMU gaps up to this are bridged; longer ones restart
@@ -115,6 +119,10 @@ struct StationSpec {
   /// C_ab nominal (a -> b) of mounting_rpy_rad.
   Mat3 c_ab_nominal() const;
 };
+
+/// filter.vibration_states: on needs vatt24 or vatt30, a rigid structure, an angular vibration mode
+/// and point attitude matching; throws tadds::Error saying which is missing (no-op when off).
+void check_vibration_states(const StationSpec& s);
 
 /// The master INS: which NavSolution source to follow and how accurate its output is.
 struct MinsSpec {

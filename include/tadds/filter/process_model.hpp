@@ -6,7 +6,8 @@
 //   φ̇  = −[ω_in×] φ − C_bn ε_g + (∂ω_en/∂V) δV − C_bn w_g                                 (2)
 //   ε̇_a = w_ba,  ε̇_g = w_bg  (random constants in the paper: w_b* = 0 by default)        (3, 4)
 //   ζ̇_stat = 0,  ζ̇_flex = η_ζ (or −ζ_flex/τ + η_ζ, see ProcessNoise::flex_tau_s),  δṙ = 0  (17, 18, 9)
-//   24, 30 states: ζ̈_flex = −β² ζ_flex − 2β ζ̇_flex + η  (critically damped, ProcessNoise::flex2_*)
+//   24, 30 states: ζ̈_flex = −β² ζ_flex − 2ξβ ζ̇_flex + η  (ProcessNoise::flex2_*: ξ = 1, critically
+//     damped, for the wing's flexure; ξ < 1 for a vibration mode carried as states, β = 2πf)
 //   30 states: r̈_f = −β_r² r_f − 2β_r ṙ_f + η_r  (linear flexure, ProcessNoise::lever_flex_*)
 //
 // with f^n = C_bn f^b. This is the exact first-order Jacobian of the nonlinear error dynamics
@@ -29,6 +30,7 @@
 // propagates P with that structure (ekf.hpp).
 
 #include <cmath>
+#include <unsupported/Eigen/MatrixFunctions>
 
 #include "tadds/core/earth.hpp"
 #include "tadds/core/rotations.hpp"
@@ -60,20 +62,43 @@ struct ProcessNoise {
   /// stationary variances are q/(4β³) (ζ) and q/(4β) (ζ̇), so q = 4β³σ² for a flexure of 1σ σ.
   core::Vec3 flex2_beta_per_s = core::Vec3::Zero();         ///< β [1/s] (> 0 per axis)
   core::Vec3 flex2_noise_radps2_rthz = core::Vec3::Zero();  ///< √q [rad/s²/√Hz]
+  /// Damping ratio ξ of that block: ζ̈ = −β² ζ − 2ξβ ζ̇ + η (1: critically damped; < 1: a
+  /// resonance at β rad/s, stationary variance q/(4ξβ³)).
+  core::Vec3 flex2_damping = core::Vec3::Ones();
   /// Layouts with r_f, ṙ_f blocks (30 states): the lever arm's linear flexure, the same
   /// critically damped second-order process (per MINS axis, a frame).
   core::Vec3 lever_flex_beta_per_s = core::Vec3::Zero();       ///< β_r [1/s] (> 0 per axis)
   core::Vec3 lever_flex_noise_mps2_rthz = core::Vec3::Zero();  ///< √q_r [m/s²/√Hz]
 };
 
-/// Exact discretisation of one axis of the second-order flexure over dt: x = (ζ, ζ̇),
+/// Exact discretisation of one axis of the critically damped second-order flexure over dt: x = (ζ, ζ̇),
 ///   Φ = e^{−βdt} [[1 + βdt, dt], [−β²dt, 1 − βdt]],
 ///   Q_d = q ∫₀^dt e^{−2βs} (s, 1 − βs)ᵀ(s, 1 − βs) ds.
 struct Flex2Step {
   Eigen::Matrix2d phi;
   Eigen::Matrix2d qd;
   static Flex2Step of(double beta, double q, double dt);
+  /// Any damping ratio ξ > 0, ζ̈ = −ω² ζ − 2ξω ζ̇ + η (ξ = 1: of(ω, q, dt)). Van Loan: Φ and Φ⁻¹Q_d
+  /// from the exponential of [[−A, G q Gᵀ], [0, Aᵀ]] dt (exact; its rounding grows with ‖A dt‖, ~1e-9
+  /// relative at ω dt = 6, far beyond a filter step).
+  static Flex2Step of_damped(double omega, double xi, double q, double dt);
 };
+
+inline Flex2Step Flex2Step::of_damped(double omega, double xi, double q, double dt) {
+  if (xi == 1.0) return of(omega, q, dt);
+  Eigen::Matrix2d a;
+  a << 0.0, 1.0, -omega * omega, -2.0 * xi * omega;
+  Eigen::Matrix4d m = Eigen::Matrix4d::Zero();
+  m.topLeftCorner<2, 2>() = -a * dt;
+  m(1, 3) = q * dt;
+  m.bottomRightCorner<2, 2>() = a.transpose() * dt;
+  const Eigen::Matrix4d e = m.exp();
+  Flex2Step st;
+  st.phi = e.bottomRightCorner<2, 2>().transpose();
+  st.qd = st.phi * e.topRightCorner<2, 2>();
+  st.qd = 0.5 * (st.qd + st.qd.transpose()).eval();
+  return st;
+}
 
 inline Flex2Step Flex2Step::of(double beta, double q, double dt) {
   // I_n = ∫₀^dt sⁿ e^{−a s} ds, a = 2β; the series dt^{n+1} Σ_k (−a dt)^k / (k! (n+k+1)) has no
@@ -133,21 +158,21 @@ struct DiscreteModel {
 namespace detail {
 /// F of a critically damped second-order block: ẋ = v, v̇ = −β² x − 2β v, per axis.
 template <class Cov>
-void second_order_F(Cov& f, int x_off, int v_off, const core::Vec3& beta) {
+void second_order_F(Cov& f, int x_off, int v_off, const core::Vec3& beta, const core::Vec3& xi = core::Vec3::Ones()) {
   for (int i = 0; i < 3; ++i) {
     f(x_off + i, v_off + i) = 1.0;
     f(v_off + i, x_off + i) = -beta[i] * beta[i];
-    f(v_off + i, v_off + i) = -2.0 * beta[i];
+    f(v_off + i, v_off + i) = -2.0 * xi[i] * beta[i];
   }
 }
 /// Exact Φ (into the 6×6 block `phi6`, x then v) and Q_d (into `qd`) of that block over dt; the
 /// driving noise density per axis is qc(v, v).
 template <class Cov>
 void second_order_discrete(Eigen::Matrix<double, 6, 6>& phi6, Cov& qd, const Cov& qc, int x_off, int v_off,
-                           const core::Vec3& beta, double dt) {
+                           const core::Vec3& beta, double dt, const core::Vec3& xi = core::Vec3::Ones()) {
   for (int i = 0; i < 3; ++i) {
     const int x = x_off + i, v = v_off + i;
-    const Flex2Step st = Flex2Step::of(beta[i], qc(v, v), dt);
+    const Flex2Step st = Flex2Step::of_damped(beta[i], xi[i], qc(v, v), dt);
     phi6(i, i) = st.phi(0, 0);
     phi6(i, 3 + i) = st.phi(0, 1);
     phi6(3 + i, i) = st.phi(1, 0);
@@ -192,7 +217,7 @@ class ProcessModel {
     StateCov<L> f = StateCov<L>::Zero();
     f.template topRows<kDyn>() = jacobian_top(in, transport_rate_terms);
     if constexpr (kHasFlexRate<L>) {
-      detail::second_order_F(f, L::kZetaFlex, L::kZetaFlexRate, q.flex2_beta_per_s);
+      detail::second_order_F(f, L::kZetaFlex, L::kZetaFlexRate, q.flex2_beta_per_s, q.flex2_damping);
     } else if constexpr (kHasFlex<L>) {
       for (int i = 0; i < 3; ++i) {
         if (q.flex_tau_s[i] > 0.0) f(L::kZetaFlex + i, L::kZetaFlex + i) = -1.0 / q.flex_tau_s[i];
@@ -251,7 +276,8 @@ class ProcessModel {
     d.qd.template leftCols<kDyn>() += (0.5 * dt * dt) * fq.transpose();
     d.qd.template topLeftCorner<kDyn, kDyn>() += (dt * dt * dt / 3.0) * (fq * f_top.transpose());
     if constexpr (kHasFlexRate<L>) {
-      detail::second_order_discrete(d.flex_phi, d.qd, qc, L::kZetaFlex, L::kZetaFlexRate, q.flex2_beta_per_s, dt);
+      detail::second_order_discrete(d.flex_phi, d.qd, qc, L::kZetaFlex, L::kZetaFlexRate, q.flex2_beta_per_s, dt,
+                                    q.flex2_damping);
     } else if constexpr (kHasFlex<L>) {
       for (int i = 0; i < 3; ++i) {
         const double tau = q.flex_tau_s[i];
