@@ -8,6 +8,7 @@ the filter never learns the cell. docs/results.md quotes its output.
 
   scripts/regime-map.py [--tadds build/src/cli/tadds] [--runs 30] [--amplitudes 1,2,5,10,20]
                         [--variants vatt,vatt-wavelet,vatt+denoise=on,vatt+denoise=auto] [--out DIR]
+                        [--declare --wings rigid --kinds motion]   (the installation states the cell's modes)
 
 Writes DIR/map.csv (every cell, variant, quantity, time and axis: RMS error, RMS of the filter's
 sigma), DIR/map.md (the tables docs/results.md shows) and DIR/cells/<cell>/ (scenario and the
@@ -51,7 +52,27 @@ WINGS = {
 QUANTITIES = {0: "phi", 1: "zeta", 2: "zeta_stat"}
 
 
-def scenario_text(kind, band, amp, wing):
+def motion_modes(band, amp):
+    b = BANDS[band]
+    fa, da, sa = b["ang"]
+    fl, dl, sl = b["lin"]
+    return (f"{{angular: [{{frequency_hz: {fa}, damping: {da}, sigma_arcmin: {sa * amp:g}}}], "
+            f"linear: [{{frequency_hz: {fl}, damping: {dl}, sigma_mg: {sl * amp:g}}}]}}")
+
+
+def declared_installation(band, amp, wing, path):
+    """The wing's installation with the cell's motion modes stated (--declare): what an integrator
+    who measured the pylon's modes (a ground vibration test) would write."""
+    with open(os.path.join(ROOT, "examples", "aircraft", WINGS[wing][0])) as f:
+        text = f.read()
+    old = "      model: rigid\n"
+    if old not in text:
+        sys.exit(f"regime-map: --declare: no '{old.strip()}' line in {WINGS[wing][0]}")
+    with open(path, "w") as f:
+        f.write(text.replace(old, old + f"      vibration: {motion_modes(band, amp)}\n"))
+
+
+def scenario_text(kind, band, amp, wing, inst_path=None):
     inst, structure = WINGS[wing]
     b = BANDS[band]
     fa, da, sa = b["ang"]
@@ -59,15 +80,13 @@ def scenario_text(kind, band, amp, wing):
     lines = [
         f"# regime map cell: {kind} vibration, {band} the stage-1 edges, {amp}x, {wing} wing",
         f"name: map_{kind}_{band}_{amp}x_{wing}",
-        f"installation: {os.path.join(ROOT, 'examples', 'aircraft', inst)}",
+        f"installation: {inst_path or os.path.join(ROOT, 'examples', 'aircraft', inst)}",
         "truth:",
         "  - sensor_id: 1",
         "    misalignment_deg: [0.5, 1.0, 1.0]",
     ]
     if kind == "motion":
-        vib = (f"{{angular: [{{frequency_hz: {fa}, damping: {da}, sigma_arcmin: {sa * amp:g}}}], "
-               f"linear: [{{frequency_hz: {fl}, damping: {dl}, sigma_mg: {sl * amp:g}}}]}}")
-        lines.append(f"    structure: {{{structure}, vibration: {vib}}}")
+        lines.append(f"    structure: {{{structure}, vibration: {motion_modes(band, amp)}}}")
     else:
         lines.append(f"    structure: {{{structure}, vibration: {{angular: [], linear: []}}}}")
         rate_dps = 2.0 * math.pi * fa * sa * ARCMIN_TO_RAD * RAD_TO_DEG * amp
@@ -108,7 +127,12 @@ def main():
     ap.add_argument("--wings", default="flexing,rigid")
     ap.add_argument("--out", default="regime-map")
     ap.add_argument("--extra", default="", help="extra arguments for tadds montecarlo (one string)")
+    ap.add_argument("--declare", action="store_true",
+                    help="the installation states each cell's motion modes (rigid wing, motion kind only): the "
+                         "filter then knows the cell's vibration, as after a ground vibration test")
     a = ap.parse_args()
+    if a.declare and (a.wings != "rigid" or a.kinds != "motion"):
+        sys.exit("regime-map: --declare needs --wings rigid --kinds motion (a stated mode of motion)")
     variants = a.variants.split(",")
     if len(variants) < 2 or variants[0] != "vatt":
         sys.exit("regime-map: --variants must start with vatt (the reference of the ratios)")
@@ -126,8 +150,12 @@ def main():
         d = os.path.join(a.out, "cells", name)
         os.makedirs(d, exist_ok=True)
         sc = os.path.join(d, "scenario.yaml")
+        inst_path = None
+        if a.declare:
+            inst_path = os.path.join(d, "installation.yaml")
+            declared_installation(b, m, w, inst_path)
         with open(sc, "w") as f:
-            f.write(scenario_text(k, b, m, w))
+            f.write(scenario_text(k, b, m, w, inst_path))
         cmd = [a.tadds, "--log-level", "warn", "montecarlo", "--scenario", sc, "--runs", str(a.runs), "--variants",
                a.variants, "--no-plots", "--out", os.path.join(d, "mc")] + a.extra.split()
         r = subprocess.run(cmd, capture_output=True, text=True)
