@@ -246,16 +246,9 @@ TEST(ProcessModel, SecondOrderFlexureDiscretisationMatchesExpmAndVanLoan) {
   q.lever_flex_noise_mps2_rthz = Vec3(0.05, 0.02, 0.1);
   expect_discretisation_matches_expm_and_van_loan<LayoutVAtt24>(q, {Vec3::Zero()});
   expect_discretisation_matches_expm_and_van_loan<LayoutVAtt30>(q, {Vec3::Zero()});
-}
-
-TEST(ProcessModel, ResonantFlexureDiscretisationMatchesExpmAndVanLoan) {
-  ProcessNoise q = flexure_params();
-  q.accel_mps2_rthz = Vec3::Constant(50 * tadds::units::kMicroGPerRtHz_mps2rtHz);
-  q.gyro_radps_rthz = Vec3::Constant(1.8 * tadds::units::kDegPerHourRtHz_radpsrtHz);
-  q.flex2_noise_radps2_rthz = Vec3(2e-3, 1e-3, 5e-4);
+  // the block as a vibration mode: 8 Hz and 3.2 Hz resonances and an overdamped axis
   q.flex2_beta_per_s = Vec3(50.3, 20.0, 3.0);
   q.flex2_damping = Vec3(0.1, 0.05, 2.0);
-  q.lever_flex_noise_mps2_rthz = Vec3(0.05, 0.02, 0.1);
   expect_discretisation_matches_expm_and_van_loan<LayoutVAtt24>(q, {Vec3::Zero()});
   expect_discretisation_matches_expm_and_van_loan<LayoutVAtt30>(q, {Vec3::Zero()});
 }

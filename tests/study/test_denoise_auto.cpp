@@ -106,19 +106,23 @@ TEST(MatchNoise, MeasuredMakesTheBoresightSigmaHonestWhereTheInstallationHasNoVi
 
 namespace {
 
+/// The paper's pylon on a rigid structure with `vibration` (a YAML map entry, or "") stated.
+void write_rigid_installation(const std::string& path, const std::string& vibration) {
+  std::ofstream(path) << "name: rigid_vibrating\nstations:\n  - sensor_id: 1\n    name: wing_pylon\n"
+                      << "    rate_hz: 200\n    lever_arm_m: [-2.0, 4.5, 0.5]\n    lever_arm_sigma_m: 0.02\n"
+                      << "    mounting_rpy_deg: [0, 0, 0]\n    mounting_sigma_deg: 1.0\n"
+                      << "    grade: {accel_bias_ug: 200, accel_noise_ug_rthz: 50, gyro_bias_dph: 1.0, "
+                         "gyro_noise_dph_rthz: 1.8}\n"
+                      << "    structure: {model: rigid" << (vibration.empty() ? "" : ", " + vibration) << "}\n";
+}
+
 /// The rigid wing with angular vibration as motion, inside the cascade's passband (8 Hz, 2′ rms per
 /// axis: 10× the default mode), no linear vibration; `declared`: the installation states the mode.
 sim::Scenario angular_motion_cell(bool declared) {
   const std::string base =
       ::testing::TempDir() + "/tadds_angvib_" + std::to_string(::getpid()) + (declared ? "_d" : "_u");
   const std::string mode = "{frequency_hz: 8.0, damping: 0.1, sigma_arcmin: 2}";
-  std::ofstream(base + "_inst.yaml")
-      << "name: rigid_vibrating\nstations:\n  - sensor_id: 1\n    name: wing_pylon\n"
-      << "    rate_hz: 200\n    lever_arm_m: [-2.0, 4.5, 0.5]\n    lever_arm_sigma_m: 0.02\n"
-      << "    mounting_rpy_deg: [0, 0, 0]\n    mounting_sigma_deg: 1.0\n"
-      << "    grade: {accel_bias_ug: 200, accel_noise_ug_rthz: 50, gyro_bias_dph: 1.0, "
-         "gyro_noise_dph_rthz: 1.8}\n"
-      << "    structure: {model: rigid" << (declared ? ", vibration: {angular: [" + mode + "]}" : "") << "}\n";
+  write_rigid_installation(base + "_inst.yaml", declared ? "vibration: {angular: [" + mode + "]}" : "");
   std::ofstream(base + ".yaml") << "name: cell\ninstallation: " << base << "_inst.yaml\n"
                                 << "truth:\n  - sensor_id: 1\n    misalignment_deg: [0.5, 1.0, 1.0]\n"
                                 << "    structure: {model: rigid, vibration: {angular: [" << mode
@@ -204,13 +208,7 @@ sim::Scenario declared_motion_inside_cell() {
   const std::string vib =
       "vibration: {angular: [{frequency_hz: 8.0, damping: 0.1, sigma_arcmin: 2}], linear: [{frequency_hz: 4.0, "
       "damping: 0.1, sigma_mg: 200}]}";
-  std::ofstream(base + "_inst.yaml")
-      << "name: rigid_vibrating\nstations:\n  - sensor_id: 1\n    name: wing_pylon\n"
-      << "    rate_hz: 200\n    lever_arm_m: [-2.0, 4.5, 0.5]\n    lever_arm_sigma_m: 0.02\n"
-      << "    mounting_rpy_deg: [0, 0, 0]\n    mounting_sigma_deg: 1.0\n"
-      << "    grade: {accel_bias_ug: 200, accel_noise_ug_rthz: 50, gyro_bias_dph: 1.0, "
-         "gyro_noise_dph_rthz: 1.8}\n"
-      << "    structure: {model: rigid, " << vib << "}\n";
+  write_rigid_installation(base + "_inst.yaml", vib);
   std::ofstream(base + ".yaml") << "name: cell\ninstallation: " << base << "_inst.yaml\n"
                                 << "truth:\n  - sensor_id: 1\n    misalignment_deg: [0.5, 1.0, 1.0]\n"
                                 << "    structure: {model: rigid, " << vib << "}\n";
