@@ -156,7 +156,7 @@ struct DiscreteModel {
 };
 
 namespace detail {
-/// F of a critically damped second-order block: ẋ = v, v̇ = −β² x − 2β v, per axis.
+/// F of a second-order block: ẋ = v, v̇ = −β² x − 2ξβ v, per axis (ξ = 1: critically damped).
 template <class Cov>
 void second_order_F(Cov& f, int x_off, int v_off, const core::Vec3& beta, const core::Vec3& xi = core::Vec3::Ones()) {
   for (int i = 0; i < 3; ++i) {
