@@ -37,6 +37,7 @@ struct EvaluateOptions {
   std::uint32_t sensor_id = 1;
   double max_gap_s = 0.5;
   std::string format = "text", out;
+  bool zeta_with_vibration = false;
 };
 
 /// Factor from SI to the unit the table prints each quantity in, and that unit.
@@ -175,6 +176,7 @@ int run_evaluate(EvaluateOptions o) {
     r.name = o.states[i];
     r.states = io::read_state_csv(o.states[i], o.sensor_id);
     r.truth = io::read_simu_truth_csv(o.truth.size() == 1 ? o.truth[0] : o.truth[i]);
+    r.zeta_with_vibration = o.zeta_with_vibration;
     runs.push_back(std::move(r));
   }
   const auto rows = study::evaluate(runs, o.at_s, o.max_gap_s);
@@ -234,6 +236,9 @@ void register_evaluate(CLI::App& app, Context& ctx) {
       ->check(CLI::IsMember({"text", "csv", "json"}))
       ->capture_default_str();
   sub->add_option("--out", o->out, "write to this file instead of stdout");
+  sub->add_flag("--zeta-with-vibration", o->zeta_with_vibration,
+                "score the total zeta against static + flexure + vibration (the instantaneous mounting): for runs "
+                "aligned with filter.vibration_states on or measured, whose zeta_flex is the vibration angle");
   sub->callback([o, &ctx] { ctx.exit_code = run_evaluate(*o); });
 }
 

@@ -28,12 +28,15 @@ const char* name_of(Scored q) {
   return "?";
 }
 
-AxisError error_of(Scored q, const pipeline::AlignmentEstimate& e, const sim::SimuTruthSample& tr) {
+AxisError error_of(Scored q, const pipeline::AlignmentEstimate& e, const sim::SimuTruthSample& tr,
+                   bool zeta_with_vibration) {
   switch (q) {
     case Scored::kPhi:
       return {core::dcm_to_rotvec(tr.q_bn.toRotationMatrix() * e.q_bn.toRotationMatrix().transpose()), e.phi_sigma_rad};
     case Scored::kZeta:
-      return {tr.zeta_stat_rad + tr.zeta_flex_rad - e.zeta_rad, e.zeta_sigma_rad};
+      return {tr.zeta_stat_rad + tr.zeta_flex_rad + (zeta_with_vibration ? tr.zeta_vib_rad : core::Vec3::Zero()) -
+                  e.zeta_rad,
+              e.zeta_sigma_rad};
     case Scored::kZetaStat:
       return {tr.zeta_stat_rad - e.zeta_stat_rad, e.zeta_stat_sigma_rad};
     case Scored::kGyroBias:
@@ -90,8 +93,8 @@ std::vector<EvalRow> evaluate(const std::vector<EvalRun>& runs, const std::vecto
       row.t_s = t;
       row.runs = static_cast<int>(at.size());
       core::Vec3 sq = core::Vec3::Zero(), sig2 = core::Vec3::Zero();
-      for (const auto& [e, tr] : at) {
-        const AxisError a = error_of(q, *e, *tr);
+      for (std::size_t k = 0; k < at.size(); ++k) {  // at[k] is of runs[k]
+        const AxisError a = error_of(q, *at[k].first, *at[k].second, runs[k].zeta_with_vibration);
         row.mean += a.err / n;
         sq += a.err.cwiseAbs2() / n;
         sig2 += a.sigma.cwiseAbs2() / n;
@@ -114,7 +117,7 @@ std::vector<SeriesPoint> error_series(const EvalRun& run, Scored q) {
   for (const pipeline::AlignmentEstimate& e : run.states) {
     const auto* tr = nearest(run.truth, e.stamp_ns, [](const sim::SimuTruthSample& x) { return x.stamp_ns; });
     if (!tr || std::llabs(tr->stamp_ns - e.stamp_ns) > 1'000'000) continue;
-    out.push_back({core::ns_to_s(e.stamp_ns), error_of(q, e, *tr)});
+    out.push_back({core::ns_to_s(e.stamp_ns), error_of(q, e, *tr, run.zeta_with_vibration)});
   }
   return out;
 }

@@ -76,6 +76,25 @@ TEST(Evaluate, ErrorsRmsSigmaAndNeesAsComputedByHand) {
   EXPECT_NEAR(row_of(rows, Scored::kGyroBias, 10.0).mean.x() / units::kDegPerHour_radps, 1.0, 1e-12);
 }
 
+TEST(Evaluate, ARunWhoseZetaCarriesTheVibrationIsScoredAgainstTheInstantaneousMounting) {
+  // the truth's vibration angle (0.3, 0, −0.2)': with zeta_with_vibration the total ζ's truth is
+  // (1.8, 2, 2.8)', so the estimate (1.8, 2, 3)' errs by −0.2' in z only; without, by −0.3' in x
+  sim::SimuTruthSample tr = truth_at(10.0);
+  tr.zeta_vib_rad = Vec3(0.3, 0, -0.2) * am;
+  EvalRun v{"v", {state_at(10.0, {1.8, 2, 3}, 0)}, {tr}};
+  v.zeta_with_vibration = true;
+  const EvalRow& with = row_of(evaluate({v}, {10.0}), Scored::kZeta, 10.0);
+  EXPECT_NEAR(with.mean.x() / am, 0.0, 1e-12);
+  EXPECT_NEAR(with.mean.z() / am, -0.2, 1e-12);
+  v.zeta_with_vibration = false;
+  const EvalRow& without = row_of(evaluate({v}, {10.0}), Scored::kZeta, 10.0);
+  EXPECT_NEAR(without.mean.x() / am, -0.3, 1e-12);
+  EXPECT_NEAR(without.mean.z() / am, 0.0, 1e-12);
+  // ζ_stat is the static part either way
+  v.zeta_with_vibration = true;
+  EXPECT_NEAR(row_of(evaluate({v}, {10.0}), Scored::kZetaStat, 10.0).rms.norm(), 0.0, 1e-15);
+}
+
 TEST(Evaluate, MissingStatesAndTruthAreNamed) {
   EvalRun a{"run_a/align_1.csv", {state_at(10.0, {1, 2, 3}, 0)}, {truth_at(10.0)}};
   std::string msg = test::error_of([&] { evaluate({a}, {20.0}); });

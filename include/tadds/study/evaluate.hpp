@@ -26,14 +26,18 @@ struct AxisError {
   core::Vec3 err = core::Vec3::Zero(), sigma = core::Vec3::Zero();
 };
 /// Every scored quantity of `e` against the truth at its stamp. ζ is scored against
-/// ζ_stat + ζ_flex, ζ_stat against ζ_stat alone; SI units (rad, rad/s, m/s², m).
-AxisError error_of(Scored q, const pipeline::AlignmentEstimate& e, const sim::SimuTruthSample& truth);
+/// ζ_stat + ζ_flex (+ ζ_vib with `zeta_with_vibration`: a filter that carried the vibration mode as
+/// states, filter.vibration_states, reports the instantaneous mounting), ζ_stat against ζ_stat
+/// alone; SI units (rad, rad/s, m/s², m).
+AxisError error_of(Scored q, const pipeline::AlignmentEstimate& e, const sim::SimuTruthSample& truth,
+                   bool zeta_with_vibration = false);
 
 /// One run: its states and the truth of its SIMU (every sample, or any grid the states fall on).
 struct EvalRun {
   std::string name;  ///< for messages (e.g. the state file)
   std::vector<pipeline::AlignmentEstimate> states;
   std::vector<sim::SimuTruthSample> truth;
+  bool zeta_with_vibration = false;  ///< see error_of
 };
 
 /// Statistics over the runs of one quantity at one time.
