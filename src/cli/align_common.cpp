@@ -42,8 +42,9 @@ void add_align_config_options(CLI::App& sub, AlignOptions& o) {
       ->check(CLI::IsMember({"point", "mean"}));
   sub.add_option("--vibration-states", o.vibration_states,
                  "for every station: on carries its structure's first angular vibration mode as filter states "
-                 "(vatt24/vatt30, a rigid structure, point matching; docs/filter.md) instead of as match noise")
-      ->check(CLI::IsMember({"off", "on"}));
+                 "(vatt24/vatt30, a rigid structure, point matching; docs/filter.md) instead of as match noise; "
+                 "measured the mode the data shows on each axis (with --match-noise measured)")
+      ->check(CLI::IsMember({"off", "on", "measured"}));
   sub.add_option("--output-rate", o.output_rate_hz, "Estimates per second of SIMU time (overrides the installation)")
       ->check(CLI::NonNegativeNumber);
   sub.add_option("--vel-rate", o.vel_rate_hz, "Velocity-matching rate [Hz] (overrides the installation)")
@@ -112,7 +113,7 @@ config::Installation installation_of(const AlignOptions& o) {
     if (o.denoise) f.denoise = config::denoise_setting_from_string(*o.denoise);
     if (o.match_noise) f.match_noise_measured = *o.match_noise == "measured";
     if (o.att_match) f.att_match_mean = *o.att_match == "mean";
-    if (o.vibration_states) f.vibration_states = *o.vibration_states == "on";
+    if (o.vibration_states) f.vibration_states = config::vibration_states_from_string(*o.vibration_states);
     if (o.output_rate_hz) f.output_rate_hz = *o.output_rate_hz;
     if (o.vel_rate_hz) f.vel_rate_hz = *o.vel_rate_hz;
     if (o.att_rate_hz) f.att_rate_hz = *o.att_rate_hz;

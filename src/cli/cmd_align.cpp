@@ -62,11 +62,16 @@ int run_offline(const AlignOptions& o) {
   pipeline::Aligner aligner(cfg);
   io::NavCsvReader nav(o.mins_path);  // the inputs first: an output that is one of them is refused at once
   io::ImuCsvReader imu(o.simu_path);
-  io::StateCsvWriter out(
-      o.out_path,
-      {fmt::format("tadds align --offline: model {}, MINS {}, SIMU {}", station.filter.model, o.mins_path, o.simu_path),
-       fmt::format("installation {} station {} (sensor_id {}); frames and conventions: idl/AlignmentState.idl",
-                   inst.source, station.name, sensor_id)});
+  std::vector<std::string> comments = {
+      fmt::format("tadds align --offline: model {}, MINS {}, SIMU {}", station.filter.model, o.mins_path, o.simu_path),
+      fmt::format("installation {} station {} (sensor_id {}); frames and conventions: idl/AlignmentState.idl",
+                  inst.source, station.name, sensor_id)};
+  if (station.filter.vibration_states != config::VibrationStates::kOff)
+    comments.push_back(fmt::format(
+        "filter.vibration_states {}: zeta_flex is the vibration angle, zeta the instantaneous mounting (score it "
+        "with tadds evaluate --zeta-with-vibration)",
+        config::to_string(station.filter.vibration_states)));
+  io::StateCsvWriter out(o.out_path, comments);
   pipeline::AlignmentEstimate last;
   bool any = false;
   std::optional<core::TimeNs> first_ns;

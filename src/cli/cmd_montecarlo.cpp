@@ -331,7 +331,7 @@ void register_montecarlo(CLI::App& app, Context& ctx) {
                   "options follow the model, joined by '+': +denoise=off|on|auto (the wavelet denoising apart from "
                   "the model, as filter.denoise in an installation, --denoise in align), "
                   "+match_noise=installation|measured (filter.match_noise, --match-noise) and "
-                  "+att_match=point|mean (filter.att_match, --att-match) and +vibration_states=off|on "
+                  "+att_match=point|mean (filter.att_match, --att-match) and +vibration_states=off|on|measured "
                   "(filter.vibration_states, --vibration-states), e.g. vatt30+match_noise=measured")
       ->capture_default_str();
   sub->add_option("--vel-rate", o->vel_rate_hz,

@@ -139,6 +139,25 @@ DenoiseSetting denoise_setting_from_string(const std::string& s) {
   throw Error(fmt::format("denoise '{}': one of off, on, auto", s));
 }
 
+std::string to_string(VibrationStates v) {
+  switch (v) {
+    case VibrationStates::kOff:
+      return "off";
+    case VibrationStates::kOn:
+      return "on";
+    case VibrationStates::kMeasured:
+      return "measured";
+  }
+  return "?";
+}
+
+VibrationStates vibration_states_from_string(const std::string& s) {
+  if (s == "off") return VibrationStates::kOff;
+  if (s == "on") return VibrationStates::kOn;
+  if (s == "measured") return VibrationStates::kMeasured;
+  throw Error(fmt::format("vibration_states '{}': one of off, on, measured", s));
+}
+
 // ---- validation (SI in memory; the messages give the file's key and unit) ---------------------------
 
 namespace {
@@ -170,13 +189,19 @@ void validate_filter(const FilterSettings& f, double rate_hz, const std::string&
 }  // namespace
 
 void check_vibration_states(const StationSpec& s) {
-  if (!s.filter.vibration_states) return;
+  const VibrationStates v = s.filter.vibration_states;
+  if (v == VibrationStates::kOff) return;
   const auto model = model_choice(s.filter.model).model;
-  const auto no = [](const std::string& why) { throw Error("filter.vibration_states: on needs " + why); };
+  const auto no = [&](const std::string& why) {
+    throw Error(fmt::format("filter.vibration_states: {} needs {}", to_string(v), why));
+  };
   if (model != pipeline::StateModel::kVAtt24 && model != pipeline::StateModel::kVAtt30)
     no(fmt::format("a model with the second-order ζ_flex block (vatt24, vatt30), not {}", s.filter.model));
   if (!s.flexure.rigid()) no("a rigid structure (that block is the wing's flexure on a flexible one)");
-  if (s.vibration.angular.empty()) no("an angular mode in structure.vibration.angular (the mode it carries)");
+  if (v == VibrationStates::kOn && s.vibration.angular.empty())
+    no("an angular mode in structure.vibration.angular (the mode it carries)");
+  if (v == VibrationStates::kMeasured && !s.filter.match_noise_measured)
+    no("match_noise: measured (the vibration meter finds the mode)");
   if (s.filter.att_match_mean) no("att_match: point (the interval mean's lag model is the flexure's)");
 }
 
@@ -327,11 +352,11 @@ class InstallationReader {
       f.att_match_mean = m == "mean";
     }
     if (n["vibration_states"]) {
-      const std::string m = r_.get_string(n, p, "vibration_states", "");
-      if (m != "off" && m != "on")
-        r_.fail(n["vibration_states"], YamlReader::join(p, "vibration_states"),
-                fmt::format("vibration_states '{}': one of off, on", m));
-      f.vibration_states = m == "on";
+      try {
+        f.vibration_states = vibration_states_from_string(r_.get_string(n, p, "vibration_states", ""));
+      } catch (const Error& e) {
+        r_.fail(n["vibration_states"], YamlReader::join(p, "vibration_states"), e.what());
+      }
     }
     if (n["denoise"]) {
       try {
@@ -544,7 +569,8 @@ void emit_filter(YAML::Emitter& e, const FilterSettings& f) {
   if (f.denoise) e << YAML::Key << "denoise" << YAML::Value << to_string(*f.denoise);
   if (f.match_noise_measured) e << YAML::Key << "match_noise" << YAML::Value << "measured";
   if (f.att_match_mean) e << YAML::Key << "att_match" << YAML::Value << "mean";
-  if (f.vibration_states) e << YAML::Key << "vibration_states" << YAML::Value << "on";
+  if (f.vibration_states != VibrationStates::kOff)
+    e << YAML::Key << "vibration_states" << YAML::Value << to_string(f.vibration_states);
   e << YAML::Key << "vel_rate_hz" << YAML::Value << f.vel_rate_hz;
   e << YAML::Key << "att_rate_hz" << YAML::Value << f.att_rate_hz;
   e << YAML::Key << "propagation_step_s" << YAML::Value << f.propagation_step_s;

@@ -197,7 +197,7 @@ filter::FilterConfig filter_config(const StationSpec& s, const MinsSpec& mins, p
   // same variance), so as white R the slow states' σ comes out too large (docs/results.md).
   check_vibration_states(s);
   StationSpec s_r = s;  // the station as R sees it
-  if (s.filter.vibration_states) {
+  if (s.filter.vibration_states == VibrationStates::kOn) {
     const VibrationMode& m = s.vibration.angular.front();
     const double w = 2.0 * M_PI * m.frequency_hz;
     for (int ax = 0; ax < 3; ++ax) {
@@ -233,7 +233,7 @@ filter::FilterConfig filter_config(const StationSpec& s, const MinsSpec& mins, p
   // ζ_flex(0): the flexure's σ (part of φ(0) in every model); a model with a flexure state but an
   // axis without flexure keeps a token 0.01′ so that P0 stays positive definite.
   c.init_flex_sigma_b_rad = fx.angular_sigma_rad;
-  if (s.filter.vibration_states) c.init_flex_sigma_b_rad = s.vibration.angular.front().sigma;
+  if (s.filter.vibration_states == VibrationStates::kOn) c.init_flex_sigma_b_rad = s.vibration.angular.front().sigma;
   if (model == pipeline::StateModel::kVAtt21 || flex2)
     c.init_flex_sigma_b_rad = c.init_flex_sigma_b_rad.cwiseMax(units::arcmin(0.01));
   c.init_att_extra_sigma_n_rad =
@@ -295,6 +295,9 @@ pipeline::AlignerConfig aligner_config(const StationSpec& s, const MinsSpec& min
   a.filter = filter_config(s, mins, m.model, m.flex, f.att_rate_hz > 0.0 ? f.att_rate_hz : 20.0);
   a.match_noise_from_data = f.match_noise_measured;
   a.att_match_mean = f.att_match_mean;
+  // `measured`: the block starts as the rigid structure's token above (σ 0.01′, 1 s) and becomes
+  // the data's mode once the meter has seen it (Aligner)
+  a.vibration_mode_from_data = f.vibration_states == VibrationStates::kMeasured;
   a.declared_att_vibration_var_b_rad2 = model_angle_variance_above_meter(s, 1);
   a.declared_att_mean_vibration_var_b_rad2 = model_angle_variance_above_meter(s, att_mean_samples(s));
   a.declared_vel_vibration_var_a_mps2 = model_velocity_variance_above_meter(s);

@@ -1,5 +1,7 @@
 #include "tadds/pipeline/aligner.hpp"
 
+#include <fmt/format.h>
+
 #include <array>
 #include <cmath>
 #include <deque>
@@ -141,6 +143,10 @@ void AlignerConfig::validate() const {
           "filter.process.flex2_beta_per_s > 0 on every axis (second-order flexure)");
     }
   }
+  if (vibration_mode_from_data && (!match_noise_from_data || !(m == StateModel::kVAtt24 || m == StateModel::kVAtt30)))
+    throw Error(
+        "aligner config: vibration_mode_from_data needs match_noise_from_data (the meter) and the 24- or 30-state "
+        "model (the ζ_flex rate block)");
 }
 
 // ---- the front end: input checks, gaps, denoiser, time alignment, health, output ----------------
@@ -169,8 +175,10 @@ struct Aligner::Impl {
   std::optional<denoise::StreamingDenoiser> den;  // also while probing: it checks dt_s
   std::vector<core::ImuIncrement> probe_raw;      // kAuto: the raw samples the rule looks at
   std::optional<denoise::AutoDecision> decision;
-  std::optional<VibrationMeter> vib;       // match_noise_from_data
-  bool vib_in_p0 = false;                  // its excess added to P0 since the last init
+  std::optional<VibrationMeter> vib;     // match_noise_from_data
+  bool vib_in_p0 = false;                // its excess added to P0 since the last init
+  std::array<bool, 3> mode_in_states{};  // vibration_mode_from_data: the axis's mode is in ζ_flex since the last init
+  TimeNs next_mode_ns = 0;               // when the modes are read off the meter again
   Vec3 declared_vel_var_b = Vec3::Zero();  // the installation's in SIMU axes: diag(C_ab diag(v) C_abᵀ)
   std::vector<core::ImuIncrement> den_out;
   NavBuffer nav;
@@ -233,6 +241,7 @@ struct Aligner::Impl {
     if (cfg.match_noise_from_data && !vib) {
       VibrationMeter::Config vc;
       vc.fs_hz = hz;
+      vc.estimate_mode = cfg.vibration_mode_from_data;
       if (cfg.att_match_mean && cfg.att_update_hz > 0.0)
         vc.angle_mean_samples =
             std::clamp(static_cast<int>(std::lround(hz / cfg.att_update_hz)), 1, VibrationMeter::kMaxMean);
@@ -490,6 +499,8 @@ struct Aligner::Impl {
       }
       engine->init(s, *m);
       vib_in_p0 = false;
+      mode_in_states = {};
+      next_mode_ns = now_ns;
       next_out = period_ns(cfg.output_rate_hz) ? now_ns : kNever;
       log(LogLevel::kInfo, "sensor " + std::to_string(cfg.sensor_id) +
                                ": alignment initialised from the MINS at t=" + std::to_string(core::ns_to_s(now_ns)) +
@@ -504,7 +515,31 @@ struct Aligner::Impl {
         if (vib->ready()) {
           // what the data shows beyond the installation's vibration, already in R
           const Vec3 att = (vib->angle_var_rad2() - cfg.declared_att_vibration_var_b_rad2).cwiseMax(0.0);
-          const Vec3 att_r = (vib->angle_mean_var_rad2() - cfg.declared_att_mean_vibration_var_b_rad2).cwiseMax(0.0);
+          Vec3 att_r = (vib->angle_mean_var_rad2() - cfg.declared_att_mean_vibration_var_b_rad2).cwiseMax(0.0);
+          if (cfg.vibration_mode_from_data) {
+            // the mode each axis shows, as states (ζ_flex) instead of R, read again every 0.5 s
+            // as the meter's mean grows
+            if (now_ns >= next_mode_ns) {
+              next_mode_ns = now_ns + s_to_ns(0.5);
+              const auto modes = vib->angular_modes();
+              std::array<bool, 3> restart{};
+              for (std::size_t ax = 0; ax < 3; ++ax) {
+                restart[ax] = modes[ax].valid && !mode_in_states[ax];
+                if (restart[ax]) {
+                  mode_in_states[ax] = true;
+                  log(LogLevel::kInfo,
+                      fmt::format("sensor {}: axis {} vibrates at {:.2f} Hz (damping {:.3f}, {:.3g} arcmin): carried "
+                                  "as states",
+                                  cfg.sensor_id, "xyz"[ax], modes[ax].frequency_hz, modes[ax].damping,
+                                  units::to_arcmin(modes[ax].sigma_rad)));
+                }
+              }
+              engine->set_vibration_modes(modes, restart);
+            }
+            // the meter's angle above f_c is that mode's (σ was read off it)
+            for (int ax = 0; ax < 3; ++ax)
+              if (mode_in_states[static_cast<std::size_t>(ax)]) att_r[ax] = 0.0;
+          }
           const Vec3 vel = (vib->vel_var_mps2() - declared_vel_var_b).cwiseMax(0.0);
           engine->set_extra_match_noise(att_r, vel);
           // and in φ(0), δV(0): the vibration at t0 (a point value) went into the initial attitude

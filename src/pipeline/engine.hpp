@@ -11,11 +11,13 @@
 #include "tadds/core/earth.hpp"
 #include "tadds/core/mechanization.hpp"
 #include "tadds/core/rotations.hpp"
+#include "tadds/core/units.hpp"
 #include "tadds/filter/config.hpp"
 #include "tadds/filter/ekf.hpp"
 #include "tadds/filter/measurements.hpp"
 #include "tadds/filter/process_model.hpp"
 #include "tadds/pipeline/aligner.hpp"
+#include "tadds/pipeline/vibration_meter.hpp"
 
 namespace tadds::pipeline::detail {
 
@@ -23,6 +25,7 @@ using core::Mat3;
 using core::Quat;
 using core::TimeNs;
 using core::Vec3;
+using VibrationMode = VibrationMeter::Mode;
 
 constexpr TimeNs kNever = std::numeric_limits<TimeNs>::max();
 using core::kImuBridged;
@@ -85,6 +88,11 @@ class EngineBase {
   /// P0: Φ(t, t0) ΔP0 Φ(t, t0)ᵀ. Exact only before the first measurement update; false (nothing
   /// added) after one.
   virtual bool add_initial_noise(const Vec3& att_var_b_rad2, const Vec3& vel_var_b_mps2) = 0;
+  /// The ζ_flex block (24, 30 states) as the angular resonance of each axis with a valid mode (the
+  /// others keep theirs): its ω, ξ and q = 4ξω³σ² from now on; `restart` (per axis): the block's
+  /// states of that axis start afresh, stationary (a mode much shorter-lived than the time since
+  /// the start is independent of what the filter knows). No-op for the other layouts.
+  virtual void set_vibration_modes(const std::array<VibrationMode, 3>& modes, const std::array<bool, 3>& restart) = 0;
   void set_bridge_noise(const BridgeNoise& var_w, const BridgeNoise& var_a) {
     bridge_var_w_ = var_w;
     bridge_var_a_ = var_a;
@@ -116,7 +124,8 @@ class Engine final : public EngineBase {
         zeta_offset_b_rad_(core::dcm_to_rotvec(C_ab_nom_ * C_ab_ref_.transpose())),
         vel_period_(period_ns(cfg.vel_update_hz)),
         att_period_(filter::kHasZeta<L> ? period_ns(cfg.att_update_hz) : 0),
-        qc_const_(Model::noise_cov_constant(cfg.filter.process)) {
+        process_(cfg.filter.process),
+        qc_const_(Model::noise_cov_constant(process_)) {
     R_v_a_ = R_v_a_cfg_ = cfg.filter.vel_meas_sigma_a_mps.cwiseAbs2().asDiagonal();
     R_att_b_ = R_att_b_cfg_ = cfg.filter.att_meas_sigma_b_rad.cwiseAbs2().asDiagonal();
     vel_gate_ = {cfg.filter.vel_gate_nis, cfg.filter.max_consecutive_rejects};
@@ -127,6 +136,25 @@ class Engine final : public EngineBase {
     R_att_b_ = R_att_b_cfg_ + Mat3(att_var_b_rad2.asDiagonal());
     // v_a = C_ba v_b, C_ba = C_abᵀ
     R_v_a_ = R_v_a_cfg_ + C_ab_nom_.transpose() * vel_var_b_mps2.asDiagonal() * C_ab_nom_;
+  }
+
+  void set_vibration_modes(const std::array<VibrationMode, 3>& modes, const std::array<bool, 3>& restart) override {
+    if constexpr (filter::kHasFlexRate<L>) {
+      flush_propagation();  // the time since the last step with the model it was taken under
+      for (int ax = 0; ax < 3; ++ax) {
+        const VibrationMode& m = modes[static_cast<std::size_t>(ax)];
+        if (!m.valid) continue;
+        const double w = 2.0 * units::kPi * m.frequency_hz;
+        process_.flex2_beta_per_s[ax] = w;
+        process_.flex2_damping[ax] = m.damping;
+        process_.flex2_noise_radps2_rthz[ax] = std::sqrt(4.0 * m.damping * w * w * w) * m.sigma_rad;
+        if (restart[static_cast<std::size_t>(ax)]) {  // stationary: ζ 1σ = σ, ζ̇ 1σ = ωσ, uncorrelated
+          ekf_.restart_state(L::kZetaFlex + ax, m.sigma_rad * m.sigma_rad);
+          ekf_.restart_state(L::kZetaFlexRate + ax, w * w * m.sigma_rad * m.sigma_rad);
+        }
+      }
+      qc_const_ = Model::noise_cov_constant(process_);
+    }
   }
 
   bool add_initial_noise(const Vec3& att_var_b_rad2, const Vec3& vel_var_b_mps2) override {
@@ -192,7 +220,7 @@ class Engine final : public EngineBase {
     in.lat_rad = nav_.lat_rad;
     in.h_m = nav_.h_m;
     f_acc_ += Model::jacobian_top(in, cfg_.filter.transport_rate_terms) * s.dt_s;
-    qc_top_acc_ += Model::noise_cov_top(in.C_bn, cfg_.filter.process) * s.dt_s;
+    qc_top_acc_ += Model::noise_cov_top(in.C_bn, process_) * s.dt_s;
     t_acc_ += s.dt_s;
     if (cfg_.propagation_step_s <= 0.0 || t_acc_ >= cfg_.propagation_step_s * (1.0 - 1e-9)) flush_propagation();
 
@@ -406,7 +434,7 @@ class Engine final : public EngineBase {
     const Top f = f_acc_ / t_acc_;
     Cov qc = qc_const_;  // the constant part, plus the attitude-dependent one averaged over the step
     qc.template topLeftCorner<filter::kDyn, filter::kDyn>() += qc_top_acc_ / t_acc_;
-    const auto d = Model::discretise(f, qc, t_acc_, cfg_.filter.process);
+    const auto d = Model::discretise(f, qc, t_acc_, process_);
     ekf_.propagate(d);
     // the (δV, φ) columns of Φ(t, t0): Φ's other rows have no δV or φ columns (layout.hpp)
     if (since_init_valid_) phi_since_init_ = (d.phi_top.template leftCols<filter::kDyn>() * phi_since_init_).eval();
@@ -466,7 +494,8 @@ class Engine final : public EngineBase {
   filter::Ekf<L> ekf_;
   Cov p0_ = Cov::Identity();
   Top f_acc_ = Top::Zero();
-  const Cov qc_const_;                                          // Model::noise_cov_constant of the configuration
+  filter::ProcessNoise process_;  // the configuration's, the ζ_flex block's set_vibration_modes
+  Cov qc_const_;                  // Model::noise_cov_constant of process_
   Vec3 bridge_theta_ = Vec3::Zero(), bridge_v_ = Vec3::Zero();  // their variance, b axes, not in P yet
   Eigen::Matrix<double, filter::kDyn, filter::kDyn> qc_top_acc_ =
       Eigen::Matrix<double, filter::kDyn, filter::kDyn>::Zero();

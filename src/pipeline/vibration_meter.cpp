@@ -5,24 +5,27 @@
 #include <string>
 
 #include "tadds/core/error.hpp"
+#include "tadds/core/markov.hpp"
 #include "tadds/core/units.hpp"
 
 namespace tadds::pipeline {
 
 VibrationMeter::VibrationMeter(const Config& c) : cfg_(c) {
   if (!(c.fs_hz > 0.0) || !(c.corner_hz > 0.0 && c.corner_hz < 0.5 * c.fs_hz) || !(c.memory_s > 0.0) ||
-      !(c.settle_s >= 0.0) || !(c.min_mean_s > 0.0) || c.angle_mean_samples < 1 || c.angle_mean_samples > kMaxMean)
+      !(c.settle_s >= 0.0) || !(c.mode_memory_s > 0.0) || !(c.min_mean_s > 0.0) || c.angle_mean_samples < 1 ||
+      c.angle_mean_samples > kMaxMean)
     throw Error(
-        "vibration meter: need fs_hz > 0, 0 < corner_hz < fs/2, memory_s > 0, settle_s >= 0, min_mean_s > 0, "
-        "1 <= angle_mean_samples <= " +
+        "vibration meter: need fs_hz > 0, 0 < corner_hz < fs/2, memory_s > 0, settle_s >= 0, mode_memory_s > 0, "
+        "min_mean_s > 0, 1 <= angle_mean_samples <= " +
         std::to_string(kMaxMean) + " (got " + std::to_string(c.fs_hz) + ", " + std::to_string(c.corner_hz) + ", " +
-        std::to_string(c.memory_s) + ", " + std::to_string(c.settle_s) + ", " + std::to_string(c.min_mean_s) + ", " +
-        std::to_string(c.angle_mean_samples) + ")");
+        std::to_string(c.memory_s) + ", " + std::to_string(c.settle_s) + ", " + std::to_string(c.mode_memory_s) + ", " +
+        std::to_string(c.min_mean_s) + ", " + std::to_string(c.angle_mean_samples) + ")");
   dt_ = 1.0 / c.fs_hz;
   const double k = std::tan(units::kPi * c.corner_hz / c.fs_hz);
   n0_ = 1.0 / (1.0 + std::sqrt(2.0) * k + k * k);
   a1_ = 2.0 * (k * k - 1.0) * n0_;
   a2_ = (1.0 - std::sqrt(2.0) * k + k * k) * n0_;
+  if (c.estimate_mode) n_lags_ = std::min(kMaxLag, static_cast<int>(std::ceil(c.fs_hz / c.corner_hz)) + 2);
 }
 
 double VibrationMeter::section(Section& f, double x) const {
@@ -67,14 +70,59 @@ void VibrationMeter::push(const core::ImuIncrement& s) {
       const double mean = m.sum / n;
       var_angle_mean_[a] += alpha * (mean * mean - var_angle_mean_[a]);
     }
+    if (n_lags_ > 0 && settled) {  // r(k) once K + 1 settled angles are in the ring
+      Lags& l = lags_[a];
+      l.ring[l.at] = ya;
+      if (n_mean_ > static_cast<std::uint64_t>(n_lags_)) {
+        const double beta = std::max(1.0 / static_cast<double>(n_acov_ + 1), dt_ / cfg_.mode_memory_s);
+        const int len = n_lags_ + 1;
+        for (int k = 0; k <= n_lags_; ++k) {
+          const int j = l.at - k < 0 ? l.at - k + len : l.at - k;
+          l.acov[k] += beta * (ya * l.ring[j] - l.acov[k]);
+        }
+      }
+      l.at = l.at + 1 == n_lags_ + 1 ? 0 : l.at + 1;
+    }
     var_angle_[a] += alpha * (ya * ya - var_angle_[a]);
     var_vel_[a] += alpha * (yv * yv - var_vel_[a]);
   }
+  if (n_lags_ > 0 && n_mean_ > static_cast<std::uint64_t>(n_lags_)) ++n_acov_;
+}
+
+std::array<VibrationMeter::Mode, 3> VibrationMeter::angular_modes() const {
+  std::array<Mode, 3> out{};
+  if (n_lags_ == 0 || n_acov_ < static_cast<std::uint64_t>(n_lags_)) return out;
+  for (int a = 0; a < 3; ++a) {
+    const double* r = lags_[a].acov;
+    if (!(r[0] > 0.0)) continue;
+    // the first negative lag, then the first local maximum after it
+    int k = 1;
+    while (k < n_lags_ && r[k] >= 0.0) ++k;
+    while (k < n_lags_ && !(r[k] >= r[k - 1] && r[k] >= r[k + 1])) ++k;
+    if (k >= n_lags_ || k < 4) continue;
+    const double ym = r[k - 1] / r[0], y0 = r[k] / r[0], yp = r[k + 1] / r[0];
+    const double curv = ym - 2.0 * y0 + yp;
+    const double d = curv < 0.0 ? std::clamp(0.5 * (ym - yp) / curv, -0.5, 0.5) : 0.0;
+    const double rho = y0 - 0.25 * (ym - yp) * d;
+    if (!(rho > 0.05)) continue;
+    const double td = (k + d) * dt_;
+    const double lambda = -std::log(std::min(rho, 1.0 - 1e-9));
+    // at least 0.005: a pure tone (ξ → 0) would leave the filter's mode without process noise
+    const double xi = std::max(0.005, lambda / std::sqrt(4.0 * units::kPi * units::kPi + lambda * lambda));
+    const double f = 1.0 / (td * std::sqrt(1.0 - xi * xi));
+    if (f < 2.0 * cfg_.corner_hz) continue;
+    const double share = core::GaussMarkov::resonant2(f, xi, 1.0).variance_above(cfg_.corner_hz);
+    if (!(share > 0.0)) continue;
+    out[a] = Mode{true, f, xi, std::sqrt(r[0] / share)};
+  }
+  return out;
 }
 
 void VibrationMeter::reset() {
   for (Channel& c : ch_) c = Channel{};
   for (Mean& m : mean_) m = Mean{};
+  for (Lags& l : lags_) l = Lags{};
+  n_acov_ = 0;
   var_angle_.setZero();
   var_angle_mean_.setZero();
   var_vel_.setZero();

@@ -67,25 +67,25 @@ void run_variant(const MonteCarloConfig& cfg, const VariantSpec& v, const sim::S
   if (cfg.record_innovations) {
     a.set_innovation_callback([&](const pipeline::InnovationRecord& r) { out.innovations.push_back(r); });
   }
+  // With a vibration mode in the ζ_flex block the model's total ζ is the instantaneous mounting,
+  // vibration included.
+  const bool zeta_with_vibration = st.filter.vibration_states != config::VibrationStates::kOff;
   core::TimeNs last = std::numeric_limits<core::TimeNs>::min();
   a.set_estimate_callback([&](const pipeline::AlignmentEstimate& e) {
     if (e.stamp_ns % grid != 0 || e.stamp_ns == last) return;  // health-change extras and the final repeat
     last = e.stamp_ns;
     const double t = core::ns_to_s(e.stamp_ns - t0);
     const pipeline::FilterSnapshot s = a.snapshot();
-    sim::SimuTruthSample tr = sr.simu_truth_at(cfg.station, t);
-    // With the vibration mode in the ζ_flex block the model's total ζ is static + vibration: the
-    // true mounting of that instant, vibration included.
-    if (st.filter.vibration_states) tr.zeta_flex_rad += tr.zeta_vib_rad;
+    const sim::SimuTruthSample tr = sr.simu_truth_at(cfg.station, t);
     const core::Mat3 C = tr.q_bn.toRotationMatrix();
     const Vec3 phi = core::dcm_to_rotvec(C * s.nav.q_bn.toRotationMatrix().transpose());
-    const Vec3 zeta_true = tr.zeta_stat_rad + tr.zeta_flex_rad;
+    const Vec3 zeta_true = tr.zeta_stat_rad + tr.zeta_flex_rad + (zeta_with_vibration ? tr.zeta_vib_rad : Vec3::Zero());
     out.t_s.push_back(t);
     out.phi_err.push_back(phi);
     out.phi_sig.push_back(e.phi_sigma_rad);
     // the errors as `tadds evaluate` scores them (study/evaluate.hpp)
     const auto push = [&](Scored q, std::vector<Vec3>& err, std::vector<Vec3>& sig) {
-      const AxisError x = error_of(q, e, tr);
+      const AxisError x = error_of(q, e, tr, zeta_with_vibration);
       err.push_back(x.err);
       sig.push_back(x.sigma);
     };
@@ -144,12 +144,16 @@ VariantSpec variant_spec(const std::string& name) {
       v.match_noise_measured = value == "measured";
     } else if (key == "att_match" && (value == "point" || value == "mean")) {
       v.att_match_mean = value == "mean";
-    } else if (key == "vibration_states" && (value == "off" || value == "on")) {
-      v.vibration_states = value == "on";
+    } else if (key == "vibration_states") {
+      try {
+        v.vibration_states = config::vibration_states_from_string(value);
+      } catch (const Error& e) {
+        throw Error("variant '" + name + "': " + e.what());
+      }
     } else {
       throw Error("variant '" + name +
                   "': after the model only +denoise=off|on|auto, "
-                  "+match_noise=installation|measured, +att_match=point|mean and +vibration_states=off|on are "
+                  "+match_noise=installation|measured, +att_match=point|mean and +vibration_states=off|on|measured are "
                   "accepted");
     }
     at = next;

@@ -140,6 +140,26 @@ TEST(Installation, AttitudeMatchIsPointOrMean) {
             "test.yaml:11:25: stations[0].filter.att_match: att_match 'average': one of point, mean");
 }
 
+TEST(Installation, VibrationStatesAreOffOnOrMeasured) {
+  EXPECT_EQ(parse_installation(kMinimal, "t.yaml").stations[0].filter.vibration_states, config::VibrationStates::kOff);
+  const Installation a = parse_installation(
+      with("structure: {model: rigid}",
+           "structure: {model: rigid}\n    filter: {match_noise: measured, vibration_states: measured}"),
+      "t.yaml");
+  EXPECT_EQ(a.stations[0].filter.vibration_states, config::VibrationStates::kMeasured);
+  EXPECT_EQ(parse_installation(installation_to_yaml(a), "t.yaml").stations[0].filter.vibration_states,
+            config::VibrationStates::kMeasured);
+  EXPECT_TRUE(config::aligner_config(a, 3).vibration_mode_from_data);
+  EXPECT_FALSE(config::aligner_config(a, 3).filter.process.flex2_damping.isZero());  // the token block until then
+  EXPECT_EQ(
+      error_of(with("{model: rigid}", "{model: rigid}\n    filter: {vibration_states: guessed}")),
+      "test.yaml:11:32: stations[0].filter.vibration_states: vibration_states 'guessed': one of off, on, measured");
+  const std::string e = error_of(with("{model: rigid}", "{model: rigid}\n    filter: {vibration_states: measured}"));
+  EXPECT_NE(e.find("stations[0] (sensor_id 3): filter.vibration_states: measured needs match_noise: measured"),
+            std::string::npos)
+      << e;
+}
+
 TEST(Installation, BadInputNamesFileLineAndKey) {
   EXPECT_EQ(error_of(kMinimal), "");
   EXPECT_EQ(error_of(with("rate_hz: 100", "rate_hz: 100\n    colour: red")),

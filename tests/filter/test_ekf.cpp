@@ -92,6 +92,29 @@ TEST(Ekf, StructuredPropagationEqualsDenseWithBothSecondOrderFlexures) {
   EXPECT_LT((f.x() - phi * x).norm(), 1e-14 * x.norm());
 }
 
+TEST(Ekf, ARestartedStateIsNewAndIndependent) {
+  Ekf<L> ekf;
+  Cov p = Cov::Random();
+  p = (p * p.transpose()).eval() + Cov::Identity();
+  Vec x = Vec::Random();
+  ekf.reset(x, p);
+  const int i = L::kZetaFlex + 1;
+  ekf.restart_state(i, 4.0);
+  EXPECT_EQ(ekf.x()(i), 0.0);
+  EXPECT_EQ(ekf.P()(i, i), 4.0);
+  for (int j = 0; j < L::kN; ++j) {
+    if (j == i) continue;
+    EXPECT_EQ(ekf.P()(i, j), 0.0);
+    EXPECT_EQ(ekf.P()(j, i), 0.0);
+    EXPECT_EQ(ekf.x()(j), x(j));
+    for (int k = 0; k < L::kN; ++k) {
+      if (k != i) {
+        EXPECT_EQ(ekf.P()(j, k), p(j, k));
+      }
+    }
+  }
+}
+
 TEST(Ekf, JosephUpdateEqualsInformationForm) {
   std::mt19937_64 rng(42);
   std::normal_distribution<double> n(0.0, 1.0);

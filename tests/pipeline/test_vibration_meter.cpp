@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <tuple>
 #include <utility>
+#include <vector>
 
 #include "tadds/core/error.hpp"
 #include "tadds/core/markov.hpp"
@@ -219,4 +221,84 @@ TEST(GaussMarkovVarianceAbove, TheMeanOfNSamplesAgreesWithItsAutocorrelationSum)
   EXPECT_DOUBLE_EQ(gm.variance_above_mean(2.0, 1, kFs), gm.variance_above(2.0));
   EXPECT_THROW(gm.variance_above_mean(2.0, 0, kFs), Error);
   EXPECT_THROW(gm.variance_above_mean(2.0, 10, 0.0), Error);
+}
+
+namespace {
+
+/// Feeds `seconds` of a stationary Gauss-Markov angle on x (and `other` on y) into a meter with
+/// estimate_mode; returns the x modes read every second once ready.
+std::vector<VibrationMeter::Mode> modes_of(const core::GaussMarkov& gm, double seconds, std::uint64_t seed) {
+  VibrationMeter::Config cfg;
+  cfg.estimate_mode = true;
+  VibrationMeter m(cfg);
+  const core::GaussMarkov::Discrete d = gm.discretize(1.0 / kFs);
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> n01;
+  Eigen::VectorXd z(gm.order());
+  for (int i = 0; i < z.size(); ++i) z(i) = n01(rng);
+  Eigen::VectorXd s = gm.stationary_sqrt() * z;
+  std::vector<VibrationMeter::Mode> out;
+  for (int k = 0; k < static_cast<int>(seconds * kFs); ++k) {
+    for (int i = 0; i < z.size(); ++i) z(i) = n01(rng);
+    const Eigen::VectorXd next = d.phi * s + d.l * z;
+    core::ImuIncrement inc;
+    inc.dt_s = 1.0 / kFs;
+    inc.dtheta_b_rad.x() = next(0) - s(0);
+    m.push(inc);
+    s = next;
+    if (m.ready() && k % 200 == 0) {
+      const auto modes = m.angular_modes();
+      EXPECT_FALSE(modes[1].valid || modes[2].valid) << "a mode on an axis without signal";
+      out.push_back(modes[0]);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(VibrationMeter, AResonanceIsReadOffTheAutocorrelationAtItsFrequencyDampingAndSigma) {
+  // the regime map's two motion modes (8 Hz, ξ 0.1; 20 Hz, ξ 0.05) and a stiffer, more damped one
+  struct Case {
+    double f_hz, xi, sigma_arcmin;
+  };
+  for (const Case c : {Case{8.0, 0.1, 0.2}, Case{20.0, 0.05, 0.1}, Case{12.0, 0.2, 1.0}}) {
+    const auto modes = modes_of(core::GaussMarkov::resonant2(c.f_hz, c.xi, units::arcmin(c.sigma_arcmin)), 120.0, 3);
+    ASSERT_GT(modes.size(), 100u);
+    double f = 0.0, xi = 0.0, sig = 0.0;
+    int valid = 0;
+    for (const auto& m : modes) {
+      if (!m.valid) continue;
+      ++valid;
+      f += m.frequency_hz;
+      xi += m.damping;
+      sig += m.sigma_rad;
+    }
+    ASSERT_EQ(valid, static_cast<int>(modes.size())) << c.f_hz << " Hz: every reading finds the mode";
+    // the mean of the readings (each a 5 s exponential mean): the estimator's bias
+    EXPECT_NEAR(f / valid, c.f_hz, 0.02 * c.f_hz);
+    EXPECT_NEAR(xi / valid, c.xi, 0.2 * c.xi);
+    EXPECT_NEAR(units::to_arcmin(sig / valid), c.sigma_arcmin, 0.05 * c.sigma_arcmin);
+    // each reading once the 5 s memory is full (from 10 s on): its sampling spread
+    double fx = 0.0, xx = 0.0, sx = 0.0;
+    for (std::size_t i = 10; i < modes.size(); ++i) {
+      fx = std::max(fx, std::abs(modes[i].frequency_hz / c.f_hz - 1.0));
+      xx = std::max(xx, std::abs(modes[i].damping / c.xi - 1.0));
+      sx = std::max(sx, std::abs(modes[i].sigma_rad / units::arcmin(c.sigma_arcmin) - 1.0));
+    }
+    // measured with this seed: f 1–3 %, ξ 17–26 %, σ 4–10 %
+    EXPECT_LT(fx, 0.05) << c.f_hz << " Hz";
+    EXPECT_LT(xx, 0.4) << c.f_hz << " Hz";
+    EXPECT_LT(sx, 0.2) << c.f_hz << " Hz";
+  }
+}
+
+TEST(VibrationMeter, NoModeInAFlexureOrWithoutEstimateMode) {
+  // a critically damped flexure has no oscillation to read a mode off
+  const auto flex = modes_of(core::GaussMarkov::critically_damped(2, units::arcmin(3.0), 0.5), 60.0, 5);
+  ASSERT_FALSE(flex.empty());
+  for (const auto& m : flex) EXPECT_FALSE(m.valid) << m.frequency_hz << " Hz, damping " << m.damping;
+  // and without estimate_mode, nothing is read
+  const VibrationMeter plain = run({units::arcmin(0.5), 8.0, 0.0, 0.0, 0.0}, 5.0);
+  for (const auto& m : plain.angular_modes()) EXPECT_FALSE(m.valid);
 }

@@ -202,13 +202,15 @@ TEST(MatchNoise, TheIntervalMeanMatchDoesNotAliasAVibrationAtTheMatchRate) {
 namespace {
 
 /// The regime map's rigid-wing cell "motion inside, 10×" (scripts/regime-map.py: angular 8 Hz,
-/// ξ = 0.1, 2′; linear 4 Hz, ξ = 0.1, 200 mg), both modes stated in the installation.
-sim::Scenario declared_motion_inside_cell() {
-  const std::string base = ::testing::TempDir() + "/tadds_vibstates_" + std::to_string(::getpid());
+/// ξ = 0.1, 2′; linear 4 Hz, ξ = 0.1, 200 mg); `declared`: both modes stated in the installation
+/// (else it states none, as on the map).
+sim::Scenario motion_inside_cell(bool declared) {
+  const std::string base =
+      ::testing::TempDir() + "/tadds_vibstates_" + std::to_string(::getpid()) + (declared ? "_d" : "_u");
   const std::string vib =
       "vibration: {angular: [{frequency_hz: 8.0, damping: 0.1, sigma_arcmin: 2}], linear: [{frequency_hz: 4.0, "
       "damping: 0.1, sigma_mg: 200}]}";
-  write_rigid_installation(base + "_inst.yaml", vib);
+  write_rigid_installation(base + "_inst.yaml", declared ? vib : "");
   std::ofstream(base + ".yaml") << "name: cell\ninstallation: " << base << "_inst.yaml\n"
                                 << "truth:\n  - sensor_id: 1\n    misalignment_deg: [0.5, 1.0, 1.0]\n"
                                 << "    structure: {model: rigid, " << vib << "}\n";
@@ -225,7 +227,26 @@ TEST(VibrationStates, AResonanceCarriedAsStatesGivesTheBoresightAnHonestSigma) {
   // are, and the slow states' σ comes out too large (ζ_stat RMS/σ 0.52–0.93 at 90 s, 30 runs);
   // carried as the ζ_flex block's resonance the boresight's and φ's σ are within the band, and
   // both are at least as accurate.
-  const Cell cell = run_cell(declared_motion_inside_cell(), {"vatt30", "vatt30+vibration_states=on"}, 30);
+  const Cell cell = run_cell(motion_inside_cell(true), {"vatt30", "vatt30+vibration_states=on"}, 30);
+  const std::size_t end = cell.r.runs[0][0].t_s.size() - 1;
+  for (Quantity q : {Quantity::kZetaStat, Quantity::kPhi}) {
+    const AxisStats white = stats_at(cell.r, 0, q, end);
+    const AxisStats states = stats_at(cell.r, 1, q, end);
+    for (int a = 0; a < 3; ++a) {  // 30 runs: an RMS within about ±13 % (1σ)
+      EXPECT_GT(states.rms[a] / states.sigma[a], 0.7) << static_cast<int>(q) << " axis " << a;
+      EXPECT_LT(states.rms[a] / states.sigma[a], 1.4) << static_cast<int>(q) << " axis " << a;
+      EXPECT_LT(states.rms[a], 1.05 * white.rms[a]) << static_cast<int>(q) << " axis " << a;
+    }
+  }
+}
+
+TEST(VibrationStates, AModeTheInstallationDoesNotStateIsReadOffTheDataAndCarriedAsStates) {
+  // The same cell, the installation silent on vibration: the meter finds the 8 Hz mode on each
+  // axis (VibrationMeter::angular_modes) and the ζ_flex block becomes it. Measured white R
+  // (match_noise: measured alone) leaves ζ_stat conservative here (RMS/σ 0.6–0.9 at 90 s).
+  const Cell cell =
+      run_cell(motion_inside_cell(false),
+               {"vatt30+match_noise=measured", "vatt30+match_noise=measured+vibration_states=measured"}, 30);
   const std::size_t end = cell.r.runs[0][0].t_s.size() - 1;
   for (Quantity q : {Quantity::kZetaStat, Quantity::kPhi}) {
     const AxisStats white = stats_at(cell.r, 0, q, end);
@@ -239,9 +260,9 @@ TEST(VibrationStates, AResonanceCarriedAsStatesGivesTheBoresightAnHonestSigma) {
 }
 
 TEST(VibrationStates, RefusedWhereTheBlockIsTheFlexureOrNoModeIsStated) {
-  config::StationSpec st = declared_motion_inside_cell().installation.stations.front();
+  config::StationSpec st = motion_inside_cell(true).installation.stations.front();
   st.filter.model = "vatt30";
-  st.filter.vibration_states = true;
+  st.filter.vibration_states = config::VibrationStates::kOn;
   EXPECT_NO_THROW(config::check_vibration_states(st));
   const auto refused = [](config::StationSpec s, const std::string& why) {
     try {
@@ -260,6 +281,11 @@ TEST(VibrationStates, RefusedWhereTheBlockIsTheFlexureOrNoModeIsStated) {
   config::StationSpec n = st;
   n.vibration.angular.clear();
   refused(n, "an angular mode");
+  config::StationSpec meas = n;  // measured: no declared mode needed, the meter is
+  meas.filter.vibration_states = config::VibrationStates::kMeasured;
+  refused(meas, "match_noise: measured");
+  meas.filter.match_noise_measured = true;
+  EXPECT_NO_THROW(config::check_vibration_states(meas));
   config::StationSpec m = st;
   m.filter.att_match_mean = true;
   refused(m, "att_match: point");

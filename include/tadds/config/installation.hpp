@@ -74,6 +74,12 @@ std::string to_string(DenoiseSetting d);
 /// "off" / "on" / "auto" (also "false" / "true"); throws tadds::Error naming the accepted words.
 DenoiseSetting denoise_setting_from_string(const std::string& s);
 
+/// Written `off | on | measured` in files and on the command line.
+enum class VibrationStates { kOff, kOn, kMeasured };
+std::string to_string(VibrationStates v);
+/// "off" / "on" / "measured"; throws tadds::Error naming the accepted words.
+VibrationStates vibration_states_from_string(const std::string& s);
+
 /// The filter of a station. The model names are those of config::model_choices() (tuning.hpp):
 /// v, vatt, vatt-rw, vatt18, vatt24, vatt30, vatt-wavelet.
 struct FilterSettings {
@@ -83,10 +89,12 @@ struct FilterSettings {
   /// match interval (every SIMU sample of it) instead of at its last sample (`point`).
   bool att_match_mean = false;
   bool match_noise_measured = false;  ///< `match_noise: measured`: R follows the data's vibration (else `installation`)
-  /// `vibration_states: on`: the structure's first angular vibration mode is carried as states (the
-  /// second-order ζ_flex block of vatt24/vatt30 as that resonance) instead of as attitude-match
-  /// noise. A rigid structure only (the block is the wing's flexure otherwise), point matching.
-  bool vibration_states = false;
+  /// `vibration_states`: an angular vibration mode carried as states (the second-order ζ_flex block
+  /// of vatt24/vatt30 as that resonance) instead of as attitude-match noise. `on`: the structure's
+  /// first declared angular mode; `measured`: per axis, the mode the data shows
+  /// (pipeline::VibrationMeter, so `match_noise: measured`). A rigid structure only (the block is
+  /// the wing's flexure otherwise), point matching.
+  VibrationStates vibration_states = VibrationStates::kOff;
   double vel_rate_hz = 5.0;                    ///< velocity-matching rate (0: off)
   double att_rate_hz = 20.0;                   ///< attitude-matching rate (0: off; V has none)
   double propagation_step_s = 0.02;            ///< covariance propagation step (0: every SIMU sample)
@@ -120,8 +128,9 @@ struct StationSpec {
   Mat3 c_ab_nominal() const;
 };
 
-/// filter.vibration_states: on needs vatt24 or vatt30, a rigid structure, an angular vibration mode
-/// and point attitude matching; throws tadds::Error saying which is missing (no-op when off).
+/// filter.vibration_states: on | measured needs vatt24 or vatt30, a rigid structure and point
+/// attitude matching; `on` an angular vibration mode, `measured` match_noise: measured; throws
+/// tadds::Error saying which is missing (no-op when off).
 void check_vibration_states(const StationSpec& s);
 
 /// The master INS: which NavSolution source to follow and how accurate its output is.

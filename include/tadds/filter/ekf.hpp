@@ -152,6 +152,15 @@ class Ekf {
     p_ = (0.5 * (p_ + p_.transpose())).eval();
   }
 
+  /// State `i` starts afresh as a new one, independent of the others: x_i = 0, its row and column
+  /// of P zero but for P_ii = `var`.
+  void restart_state(int i, double var) {
+    x_(i) = 0.0;
+    p_.row(i).setZero();
+    p_.col(i).setZero();
+    p_(i, i) = var;
+  }
+
   /// Adds a symmetric 3×3 process noise `q` to the diagonal block of P at `offset`.
   void add_noise(int offset, const core::Mat3& q) {
     p_.template block<3, 3>(offset, offset) += 0.5 * (q + q.transpose());

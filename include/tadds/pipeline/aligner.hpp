@@ -95,6 +95,10 @@ struct AlignerConfig {
   /// sample: a vibration at the match rate or its multiples averages out instead of aliasing to a
   /// bias, and R (`filter.att_meas_sigma_b_rad`, the meter) is the variance of that mean.
   bool att_match_mean = false;
+  /// With match_noise_from_data and a ζ_flex rate block (24, 30 states, a rigid structure): the
+  /// angular resonance the meter finds on an axis (VibrationMeter::angular_modes, read again every
+  /// 0.5 s) becomes that axis's ζ_flex block (Engine::set_vibration_modes) instead of R.
+  bool vibration_mode_from_data = false;
   core::Vec3 declared_att_vibration_var_b_rad2 = core::Vec3::Zero();  ///< angle above the corner [rad²]
   /// The same for the mean of a match interval's samples (= the above without att_match_mean).
   core::Vec3 declared_att_mean_vibration_var_b_rad2 = core::Vec3::Zero();

@@ -15,7 +15,22 @@
 //   a1 = 2 (K² − 1) n, a2 = (1 − √2 K + K²) n
 // has b0 + b1 + b2 = 0, so the running sums can be re-based at any time without a transient.
 // The pair passes 89 % of the power at 2 f_c, 50 % at 1.25 f_c.
+//
+// With estimate_mode, an exponential mean (mode_memory_s) also runs over the high-passed angle's
+// autocovariance r(k) at lags k = 0..K (K = f_s/f_c + 2, at most kMaxLag), and angular_modes()
+// reads a lightly damped resonance ζ̈ = −ω²ζ − 2ξωζ̇ + η off it per axis. Its normalised
+// autocorrelation ρ(τ) = e^{−ξωτ}(cos ω_d τ + ξ/√(1−ξ²) sin ω_d τ), ω_d = ω√(1−ξ²), has its
+// first peak after the first negative lobe exactly at τ = T_d = 2π/ω_d, where ρ = e^{−ξωT_d}:
+//   λ = −ln ρ(T_d) = 2πξ/√(1−ξ²)  →  ξ = λ/√(4π² + λ²),  ω = ω_d/√(1−ξ²)
+// (T_d and ρ(T_d) from a parabola through the peak lag and its neighbours; ξ at least 0.005, so a
+// pure tone keeps some process noise). σ² is r(0) over the
+// share of such a mode's variance the high-pass passes (core::GaussMarkov::variance_above). A
+// spectrum without such a peak (no vibration, or one too broad: ρ(T_d) ≤ 0.05), or one below 2 f_c
+// (where the high-pass's own ringing, ~1.4 f_c, looks like a mode: a flexure's reads 2.7–2.9 Hz),
+// or with fewer than 4 samples a period, gives no mode on that axis. With estimate_mode, ready()
+// also waits for K lags of the mean.
 
+#include <array>
 #include <cstdint>
 
 #include "tadds/core/types.hpp"
@@ -33,18 +48,34 @@ class VibrationMeter {
     /// The angle's variance is that of the mean of this many consecutive samples (the attitude
     /// match on an interval's mean: the samples of one match interval); 1: of each sample.
     int angle_mean_samples = 1;
+    bool estimate_mode = false;  ///< the autocovariance for angular_modes()
+    /// Memory of that autocovariance's exponential mean: longer than memory_s, as a structure's
+    /// modes change more slowly than the vibration's level (with 5 s, ξ read ±50 %).
+    double mode_memory_s = 30.0;
   };
   static constexpr int kMaxMean = 256;
+  static constexpr int kMaxLag = 256;
+  /// An angular resonance read off the data (header comment); valid = false: none on that axis.
+  struct Mode {
+    bool valid = false;
+    double frequency_hz = 0.0;  ///< undamped, ω/2π
+    double damping = 0.0;       ///< ξ
+    double sigma_rad = 0.0;     ///< of the angle (all of the mode, not only above f_c)
+  };
   explicit VibrationMeter(const Config& c);
   void push(const core::ImuIncrement& s);
   void reset();
-  bool ready() const { return static_cast<double>(n_mean_) * dt_ >= cfg_.min_mean_s; }
+  bool ready() const {
+    return static_cast<double>(n_mean_) * dt_ >= cfg_.min_mean_s && n_acov_ >= static_cast<std::uint64_t>(n_lags_);
+  }
   /// Variance of the angle above f_c [rad²] and of the velocity [m²/s²], per SIMU axis.
   const core::Vec3& angle_var_rad2() const { return var_angle_; }
   /// Variance of the mean of angle_mean_samples consecutive angles above f_c [rad²] (= the
   /// angle's with 1).
   const core::Vec3& angle_mean_var_rad2() const { return cfg_.angle_mean_samples > 1 ? var_angle_mean_ : var_angle_; }
   const core::Vec3& vel_var_mps2() const { return var_vel_; }
+  /// Per SIMU axis (needs estimate_mode; all invalid before K lags of settled data).
+  std::array<Mode, 3> angular_modes() const;
 
  private:
   struct Section {
@@ -63,8 +94,17 @@ class VibrationMeter {
     int at = 0;
   };
 
+  struct Lags {
+    double ring[kMaxLag + 1] = {};  // the last K + 1 high-passed angles
+    double acov[kMaxLag + 1] = {};  // r(0..K)
+    int at = 0;
+  };
+
   Config cfg_;
   Mean mean_[3];
+  Lags lags_[3];
+  int n_lags_ = 0;  // K
+  std::uint64_t n_acov_ = 0;
   double dt_ = 0.0, n0_ = 0.0, a1_ = 0.0, a2_ = 0.0;
   Channel ch_[6];
   core::Vec3 var_angle_ = core::Vec3::Zero(), var_vel_ = core::Vec3::Zero(), var_angle_mean_ = core::Vec3::Zero();
