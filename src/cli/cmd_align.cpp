@@ -66,7 +66,12 @@ int run_offline(const AlignOptions& o) {
       fmt::format("tadds align --offline: model {}, MINS {}, SIMU {}", station.filter.model, o.mins_path, o.simu_path),
       fmt::format("installation {} station {} (sensor_id {}); frames and conventions: idl/AlignmentState.idl",
                   inst.source, station.name, sensor_id)};
-  if (station.filter.vibration_states != config::VibrationStates::kOff)
+  if (station.filter.vibration_states != config::VibrationStates::kOff && station.filter.vibration_source_sensor)
+    comments.push_back(fmt::format(
+        "filter.vibration_states {}, vibration_source sensor: the tracked resonance of the SIMU's outputs is "
+        "taken out of its attitude and counted in phi's sigma; zeta is the static mounting",
+        config::to_string(station.filter.vibration_states)));
+  else if (station.filter.vibration_states != config::VibrationStates::kOff)
     comments.push_back(fmt::format(
         "filter.vibration_states {}: zeta_flex is the vibration angle, zeta the instantaneous mounting (score it "
         "with tadds evaluate --zeta-with-vibration)",

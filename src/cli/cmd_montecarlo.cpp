@@ -330,9 +330,10 @@ void register_montecarlo(CLI::App& app, Context& ctx) {
                   "second-order angular flexure) and vatt30 (vatt24 plus the lever arm's linear flexure as states); "
                   "options follow the model, joined by '+': +denoise=off|on|auto (the wavelet denoising apart from "
                   "the model, as filter.denoise in an installation, --denoise in align), "
-                  "+match_noise=installation|measured (filter.match_noise, --match-noise) and "
-                  "+att_match=point|mean (filter.att_match, --att-match) and +vibration_states=off|on|measured "
-                  "(filter.vibration_states, --vibration-states), e.g. vatt30+match_noise=measured")
+                  "+match_noise=installation|measured (filter.match_noise, --match-noise), "
+                  "+att_match=point|mean (filter.att_match, --att-match), +vibration_states=off|on|measured "
+                  "(filter.vibration_states, --vibration-states) and +vibration_source=motion|sensor "
+                  "(filter.vibration_source, --vibration-source), e.g. vatt30+match_noise=measured")
       ->capture_default_str();
   sub->add_option("--vel-rate", o->vel_rate_hz,
                   "Velocity-matching rate [Hz] (the study runs at the paper's rates, whatever the installation's "

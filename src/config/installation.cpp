@@ -190,6 +190,10 @@ void validate_filter(const FilterSettings& f, double rate_hz, const std::string&
 
 void check_vibration_states(const StationSpec& s) {
   const VibrationStates v = s.filter.vibration_states;
+  if (v == VibrationStates::kOff && s.filter.vibration_source_sensor && !s.filter.match_noise_measured)
+    throw Error(
+        "filter.vibration_source: sensor needs vibration_states: on or measured, or match_noise: measured (the "
+        "vibration it describes)");
   if (v == VibrationStates::kOff) return;
   const auto model = model_choice(s.filter.model).model;
   const auto no = [&](const std::string& why) {
@@ -286,6 +290,7 @@ const std::vector<std::string> kFilterKeys = {"model",
                                               "match_noise",
                                               "att_match",
                                               "vibration_states",
+                                              "vibration_source",
                                               "vel_rate_hz",
                                               "att_rate_hz",
                                               "propagation_step_s",
@@ -357,6 +362,13 @@ class InstallationReader {
       } catch (const Error& e) {
         r_.fail(n["vibration_states"], YamlReader::join(p, "vibration_states"), e.what());
       }
+    }
+    if (n["vibration_source"]) {
+      const std::string m = r_.get_string(n, p, "vibration_source", "");
+      if (m != "motion" && m != "sensor")
+        r_.fail(n["vibration_source"], YamlReader::join(p, "vibration_source"),
+                fmt::format("vibration_source '{}': one of motion, sensor", m));
+      f.vibration_source_sensor = m == "sensor";
     }
     if (n["denoise"]) {
       try {
@@ -571,6 +583,7 @@ void emit_filter(YAML::Emitter& e, const FilterSettings& f) {
   if (f.att_match_mean) e << YAML::Key << "att_match" << YAML::Value << "mean";
   if (f.vibration_states != VibrationStates::kOff)
     e << YAML::Key << "vibration_states" << YAML::Value << to_string(f.vibration_states);
+  if (f.vibration_source_sensor) e << YAML::Key << "vibration_source" << YAML::Value << "sensor";
   e << YAML::Key << "vel_rate_hz" << YAML::Value << f.vel_rate_hz;
   e << YAML::Key << "att_rate_hz" << YAML::Value << f.att_rate_hz;
   e << YAML::Key << "propagation_step_s" << YAML::Value << f.propagation_step_s;

@@ -298,6 +298,8 @@ pipeline::AlignerConfig aligner_config(const StationSpec& s, const MinsSpec& min
   // `measured`: the block starts as the rigid structure's token above (σ 0.01′, 1 s) and becomes
   // the data's mode once the meter has seen it (Aligner)
   a.vibration_mode_from_data = f.vibration_states == VibrationStates::kMeasured;
+  a.flex_block_is_vibration = f.vibration_states != VibrationStates::kOff;
+  a.vibration_is_sensor_output = f.vibration_source_sensor;
   a.declared_att_vibration_var_b_rad2 = model_angle_variance_above_meter(s, 1);
   a.declared_att_mean_vibration_var_b_rad2 = model_angle_variance_above_meter(s, att_mean_samples(s));
   a.declared_vel_vibration_var_a_mps2 = model_velocity_variance_above_meter(s);

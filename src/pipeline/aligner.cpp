@@ -143,6 +143,12 @@ void AlignerConfig::validate() const {
           "filter.process.flex2_beta_per_s > 0 on every axis (second-order flexure)");
     }
   }
+  if (flex_block_is_vibration && !(m == StateModel::kVAtt24 || m == StateModel::kVAtt30))
+    throw Error("aligner config: flex_block_is_vibration needs the 24- or 30-state model (the ζ_flex rate block)");
+  if (vibration_is_sensor_output && !flex_block_is_vibration && !match_noise_from_data)
+    throw Error(
+        "aligner config: vibration_is_sensor_output needs the mode as states (flex_block_is_vibration) or the "
+        "measured match noise (match_noise_from_data)");
   if (vibration_mode_from_data && (!match_noise_from_data || !(m == StateModel::kVAtt24 || m == StateModel::kVAtt30)))
     throw Error(
         "aligner config: vibration_mode_from_data needs match_noise_from_data (the meter) and the 24- or 30-state "
@@ -539,6 +545,13 @@ struct Aligner::Impl {
             // the meter's angle above f_c is that mode's (σ was read off it)
             for (int ax = 0; ax < 3; ++ax)
               if (mode_in_states[static_cast<std::size_t>(ax)]) att_r[ax] = 0.0;
+          }
+          // an untracked disturbance of the outputs is in the reported attitude's error
+          if (cfg.vibration_is_sensor_output) {
+            Vec3 d = att;
+            for (int ax = 0; ax < 3; ++ax)
+              if (mode_in_states[static_cast<std::size_t>(ax)]) d[ax] = 0.0;
+            engine->output_disturbance_var_b_rad2 = d;
           }
           const Vec3 vel = (vib->vel_var_mps2() - declared_vel_var_b).cwiseMax(0.0);
           engine->set_extra_match_noise(att_r, vel);

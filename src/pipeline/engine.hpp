@@ -101,6 +101,9 @@ class EngineBase {
   /// No measurement update while set (the schedule runs on): the Aligner holds them until the
   /// measured match noise is known.
   bool hold_updates = false;
+  /// The angle variance (SIMU axes, rad²) of a disturbance of the SIMU's outputs that no state
+  /// tracks (AlignerConfig::vibration_is_sensor_output): part of the reported attitude's error.
+  Vec3 output_disturbance_var_b_rad2 = Vec3::Zero();
   filter::UpdateCounters vel_c, att_c;
   Aligner::InnovationFn on_innovation;  // set by the Aligner (may be empty)
 
@@ -288,20 +291,20 @@ class Engine final : public EngineBase {
     Vec3 zeta;
     Mat3 pz;
     zeta_estimate(zeta, pz);
-    e.q_bn = nav_.q_bn;
+    e.q_bn = reported_attitude();
     const Mat3 C_ab = core::rotvec_to_dcm(zeta) * C_ab_nom_;  // C_ab = exp([ζ×]) C̃_ab
     e.q_ab = Quat(C_ab).normalized();
     e.mount_rpy_rad =
         core::dcm_to_euler(C_ab.transpose());  // euler_to_dcm(rpy) = C_ba, as the installation's mounting_rpy
     e.phi_rad = phi_removed_;
-    e.phi_sigma_rad = sig(L::kPhi);
+    e.phi_sigma_rad = reported_phi_cov().diagonal().cwiseSqrt();
     e.zeta_rad = against_nominal(zeta);
     e.zeta_sigma_rad = pz.diagonal().cwiseSqrt();
     if constexpr (filter::kHasFlex<L>) {
       e.zeta_stat_rad = against_nominal(ekf_.x().template segment<3>(L::kZetaStat));
       e.zeta_stat_sigma_rad = sig(L::kZetaStat);
       e.zeta_flex_rad = e.zeta_rad - e.zeta_stat_rad;  // the flexure state, as the reported total and static
-      e.zeta_flex_sigma_rad = sig(L::kZetaFlex);
+      e.zeta_flex_sigma_rad = sensor_output() ? Vec3::Zero() : Vec3(sig(L::kZetaFlex));
     } else {
       e.zeta_stat_rad = e.zeta_rad;
       e.zeta_stat_sigma_rad = e.zeta_sigma_rad;
@@ -322,6 +325,7 @@ class Engine final : public EngineBase {
     FilterSnapshot s;
     s.stamp_ns = nav_.stamp_ns;
     s.nav = nav_;
+    s.nav.q_bn = reported_attitude();
     s.accel_bias_b_mps2 = ba_;
     s.gyro_bias_b_radps = bg_;
     zeta_estimate(s.zeta_b_rad, s.P_zeta);
@@ -334,14 +338,25 @@ class Engine final : public EngineBase {
     T.block<12, 12>(0, 0).setIdentity();
     if constexpr (filter::kHasZeta<L>) {
       T.block<3, 3>(12, L::kZetaStat).setIdentity();
-      if constexpr (filter::kHasFlex<L>) T.block<3, 3>(12, L::kZetaFlex).setIdentity();
+      if constexpr (filter::kHasFlex<L>) {
+        if (!sensor_output()) T.block<3, 3>(12, L::kZetaFlex).setIdentity();
+      }
     }
     T.block<3, 3>(nc - 3, L::kLeverArm).setIdentity();
     s.x_common = T * ekf_.x();
+    // a disturbance of the outputs: the attitude above already holds u = C̃_bn ζ_flex, its
+    // covariance is φ + u's
+    if constexpr (filter::kHasFlexRate<L>) {
+      if (sensor_output()) T.block<3, 3>(3, L::kZetaFlex) = nav_.q_bn.toRotationMatrix();
+    }
     // ζ and δr against the nominal mounting and lever arm (first order in the prior's offset)
     if constexpr (filter::kHasZeta<L>) s.x_common.segment<3>(12) += zeta_offset_b_rad_;
     s.x_common.segment<3>(nc - 3) += lever_offset;
     s.P_common = T * ekf_.P() * T.transpose();
+    if (cfg_.vibration_is_sensor_output) {
+      const Mat3 C = nav_.q_bn.toRotationMatrix();
+      s.P_common.block<3, 3>(3, 3) += C * output_disturbance_var_b_rad2.asDiagonal() * C.transpose();
+    }
     return s;
   }
 
@@ -459,11 +474,51 @@ class Engine final : public EngineBase {
     return core::dcm_to_rotvec(core::rotvec_to_dcm(zeta_f) * C_ab_nom_ * C_ab_ref_.transpose());
   }
 
+  /// The ζ_flex block is a resonance of the SIMU's outputs (AlignerConfig::vibration_is_sensor_output).
+  bool sensor_output() const {
+    return filter::kHasFlexRate<L> && cfg_.vibration_is_sensor_output && cfg_.flex_block_is_vibration;
+  }
+
+  /// The SIMU attitude as reported: the mechanised one, less the tracked output resonance
+  /// u = C̃_bn ζ_flex (C_bn = exp([u×]) C̃_bn) when that is what the block carries.
+  Quat reported_attitude() const {
+    if constexpr (filter::kHasFlexRate<L>) {
+      if (sensor_output()) {
+        const Mat3 C_bn = nav_.q_bn.toRotationMatrix();
+        const Vec3 u = C_bn * ekf_.x().template segment<3>(L::kZetaFlex);
+        return Quat(core::rotvec_to_dcm(u) * C_bn).normalized();
+      }
+    }
+    return nav_.q_bn;
+  }
+  /// Covariance of the reported attitude's error: P_φφ, or that of φ + C̃_bn ζ_flex, plus an
+  /// untracked output disturbance's.
+  Mat3 reported_phi_cov() const {
+    const Cov& P = ekf_.P();
+    Mat3 p = P.template block<3, 3>(L::kPhi, L::kPhi);
+    if (cfg_.vibration_is_sensor_output) {
+      const Mat3 C = nav_.q_bn.toRotationMatrix();
+      p += C * output_disturbance_var_b_rad2.asDiagonal() * C.transpose();
+    }
+    if constexpr (filter::kHasFlexRate<L>) {
+      if (sensor_output()) {
+        const Mat3 C = nav_.q_bn.toRotationMatrix();
+        const Mat3 pfp = C * P.template block<3, 3>(L::kZetaFlex, L::kPhi);
+        p += C * P.template block<3, 3>(L::kZetaFlex, L::kZetaFlex) * C.transpose() + pfp + pfp.transpose();
+      }
+    }
+    return p;
+  }
+
   void zeta_estimate(Vec3& zeta, Mat3& pz) const {
     const Cov& P = ekf_.P();
     if constexpr (filter::kHasZeta<L>) {
       zeta = filter::AttitudeMatch::zeta<L>(ekf_.x());
       pz = P.template block<3, 3>(L::kZetaStat, L::kZetaStat);
+      if (sensor_output()) {  // the block is not the mounting's: ζ is ζ_stat
+        zeta = ekf_.x().template segment<3>(L::kZetaStat);
+        return;
+      }
       if constexpr (filter::kHasFlex<L>) {
         pz += P.template block<3, 3>(L::kZetaFlex, L::kZetaFlex) + P.template block<3, 3>(L::kZetaStat, L::kZetaFlex) +
               P.template block<3, 3>(L::kZetaFlex, L::kZetaStat);

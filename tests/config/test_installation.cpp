@@ -151,6 +151,16 @@ TEST(Installation, VibrationStatesAreOffOnOrMeasured) {
             config::VibrationStates::kMeasured);
   EXPECT_TRUE(config::aligner_config(a, 3).vibration_mode_from_data);
   EXPECT_FALSE(config::aligner_config(a, 3).filter.process.flex2_damping.isZero());  // the token block until then
+  EXPECT_FALSE(config::aligner_config(a, 3).vibration_is_sensor_output);
+  const Installation s = parse_installation(with("structure: {model: rigid}",
+                                                 "structure: {model: rigid}\n    filter: {match_noise: measured, "
+                                                 "vibration_states: measured, vibration_source: sensor}"),
+                                            "t.yaml");
+  EXPECT_TRUE(parse_installation(installation_to_yaml(s), "t.yaml").stations[0].filter.vibration_source_sensor);
+  EXPECT_TRUE(config::aligner_config(s, 3).vibration_is_sensor_output);
+  EXPECT_NE(error_of(with("{model: rigid}", "{model: rigid}\n    filter: {vibration_source: gyro}"))
+                .find("vibration_source 'gyro': one of motion, sensor"),
+            std::string::npos);
   EXPECT_EQ(
       error_of(with("{model: rigid}", "{model: rigid}\n    filter: {vibration_states: guessed}")),
       "test.yaml:11:32: stations[0].filter.vibration_states: vibration_states 'guessed': one of off, on, measured");

@@ -22,9 +22,10 @@ using namespace tadds::study;
 
 namespace {
 
-/// The map's cell "sensor, BAND, 5x, rigid wing": band noise on the outputs with the rms of the
-/// default angular (gyros) and linear (accelerometers) vibration modes, no motion vibration.
-sim::Scenario sensor_cell(bool above, double amplitude) {
+/// The map's cell "sensor, BAND, 5x, rigid wing" (or the flexing wing, its flexure kept): band
+/// noise on the outputs with the rms of the default angular (gyros) and linear (accelerometers)
+/// vibration modes, no motion vibration.
+sim::Scenario sensor_cell(bool above, double amplitude, bool flexing = false) {
   const double rate_dps = 2.0 * units::kPi * (above ? 20.0 * 0.1 : 8.0 * 0.2) / 60.0 * amplitude;  // 2π f σ
   const double acc_mps2 = 20e-3 * 9.80665 * amplitude;
   const auto triple = [](double x) {
@@ -34,10 +35,13 @@ sim::Scenario sensor_cell(bool above, double amplitude) {
   const std::string accel_band = above ? "lo_hz: 20, hi_hz: 30" : "lo_hz: 3.2, hi_hz: 4.8";
   const std::string path =
       ::testing::TempDir() + "/tadds_auto_cell_" + std::to_string(::getpid()) + (above ? "_a" : "_i") + ".yaml";
-  std::ofstream(path) << "name: cell\ninstallation: " << TADDS_SOURCE_DIR
-                      << "/examples/aircraft/paper_pylon_rigid.yaml\n"
+  const std::string structure = flexing ? "model: flexible, angular_flexure_sigma_arcmin: 3, angular_flexure_tau_s: "
+                                          "0.5, linear_flexure_sigma_m: [0.005, 0.005, 0.01], linear_flexure_tau_s: 1.0"
+                                        : "model: rigid";
+  std::ofstream(path) << "name: cell\ninstallation: " << TADDS_SOURCE_DIR << "/examples/aircraft/"
+                      << (flexing ? "paper_pylon.yaml" : "paper_pylon_rigid.yaml") << "\n"
                       << "truth:\n  - sensor_id: 1\n    misalignment_deg: [0.5, 1.0, 1.0]\n"
-                      << "    structure: {model: rigid, vibration: {angular: [], linear: []}}\n"
+                      << "    structure: {" << structure << ", vibration: {angular: [], linear: []}}\n"
                       << "    sensor_disturbance:\n"
                       << "      gyro: {bands: [{" << gyro_band << ", rms_dps: " << triple(rate_dps) << "}]}\n"
                       << "      accel: {bands: [{" << accel_band << ", rms_mps2: " << triple(acc_mps2) << "}]}\n";
@@ -259,6 +263,49 @@ TEST(VibrationStates, AModeTheInstallationDoesNotStateIsReadOffTheDataAndCarried
   }
 }
 
+TEST(VibrationStates, AResonanceOfTheOutputsIsTrackedAsPartOfTheAttitudeError) {
+  // Band noise 16–24 Hz on the gyros (5×, no motion): the attitude match sees it as it would a
+  // mounting oscillation. Declared a disturbance of the outputs, the tracked oscillation is taken
+  // out of the reported attitude and its σ is φ's: φ is consistent and several times more
+  // accurate than with white R (there RMS/σ 3.2–6.8 at 90 s), and ζ_stat is no worse in norm (one
+  // axis 12 % worse, another better).
+  const Cell cell = run_cell(
+      sensor_cell(true, 5.0),
+      {"vatt30+match_noise=measured", "vatt30+match_noise=measured+vibration_states=measured+vibration_source=sensor"},
+      30);
+  const std::size_t end = cell.r.runs[0][0].t_s.size() - 1;
+  const AxisStats white_phi = stats_at(cell.r, 0, Quantity::kPhi, end);
+  for (Quantity q : {Quantity::kZetaStat, Quantity::kPhi, Quantity::kZeta}) {
+    const AxisStats white = stats_at(cell.r, 0, q, end);
+    const AxisStats states = stats_at(cell.r, 1, q, end);
+    for (int a = 0; a < 3; ++a) {  // 30 runs: an RMS within about ±13 % (1σ)
+      EXPECT_GT(states.rms[a] / states.sigma[a], 0.7) << static_cast<int>(q) << " axis " << a;
+      EXPECT_LT(states.rms[a] / states.sigma[a], 1.4) << static_cast<int>(q) << " axis " << a;
+    }
+    EXPECT_LT(states.rms.norm(), 1.05 * white.rms.norm()) << static_cast<int>(q);
+  }
+  EXPECT_LT(stats_at(cell.r, 1, Quantity::kPhi, end).rms.norm(), 0.5 * white_phi.rms.norm());
+}
+
+TEST(VibrationStates, AnUntrackedDisturbanceOfTheOutputsIsCountedInTheAttitudeSigma) {
+  // The flexing wing (its ζ_flex block is the flexure), the same 5× band noise: stated as a
+  // disturbance of the outputs, the meter's measured excess joins φ's σ (white R: RMS/σ 1.75–2.35
+  // at 90 s); the estimates themselves are unchanged.
+  const Cell cell = run_cell(sensor_cell(true, 5.0, true),
+                             {"vatt30+match_noise=measured+att_match=mean",
+                              "vatt30+match_noise=measured+att_match=mean+vibration_source=sensor"},
+                             30);
+  const std::size_t end = cell.r.runs[0][0].t_s.size() - 1;
+  const AxisStats white = stats_at(cell.r, 0, Quantity::kPhi, end);
+  const AxisStats sensor = stats_at(cell.r, 1, Quantity::kPhi, end);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_GT(white.rms[a] / white.sigma[a], 1.4) << "axis " << a;
+    EXPECT_GT(sensor.rms[a] / sensor.sigma[a], 0.7) << "axis " << a;
+    EXPECT_LT(sensor.rms[a] / sensor.sigma[a], 1.4) << "axis " << a;
+    EXPECT_DOUBLE_EQ(sensor.rms[a], white.rms[a]) << "axis " << a;
+  }
+}
+
 TEST(VibrationStates, RefusedWhereTheBlockIsTheFlexureOrNoModeIsStated) {
   config::StationSpec st = motion_inside_cell(true).installation.stations.front();
   st.filter.model = "vatt30";
@@ -286,6 +333,11 @@ TEST(VibrationStates, RefusedWhereTheBlockIsTheFlexureOrNoModeIsStated) {
   refused(meas, "match_noise: measured");
   meas.filter.match_noise_measured = true;
   EXPECT_NO_THROW(config::check_vibration_states(meas));
+  config::StationSpec src = st;  // the source describes a mode carried as states, or a measured one
+  src.filter.vibration_states = config::VibrationStates::kOff;
+  src.filter.match_noise_measured = false;
+  src.filter.vibration_source_sensor = true;
+  refused(src, "vibration_source: sensor needs vibration_states");
   config::StationSpec m = st;
   m.filter.att_match_mean = true;
   refused(m, "att_match: point");

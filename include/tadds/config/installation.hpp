@@ -95,6 +95,12 @@ struct FilterSettings {
   /// (pipeline::VibrationMeter, so `match_noise: measured`). A rigid structure only (the block is
   /// the wing's flexure otherwise), point matching.
   VibrationStates vibration_states = VibrationStates::kOff;
+  /// `vibration_source: sensor` (with vibration_states on or measured): the mode is a disturbance of
+  /// the SIMU's outputs (its own resonance), not motion of its mounting — the attitude match cannot
+  /// tell the two apart, the installation can. The tracked oscillation is then reported as part of
+  /// the SIMU's attitude error (and removed from its attitude), not of the mounting. Default
+  /// `motion`.
+  bool vibration_source_sensor = false;
   double vel_rate_hz = 5.0;                    ///< velocity-matching rate (0: off)
   double att_rate_hz = 20.0;                   ///< attitude-matching rate (0: off; V has none)
   double propagation_step_s = 0.02;            ///< covariance propagation step (0: every SIMU sample)

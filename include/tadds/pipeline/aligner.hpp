@@ -99,6 +99,15 @@ struct AlignerConfig {
   /// angular resonance the meter finds on an axis (VibrationMeter::angular_modes, read again every
   /// 0.5 s) becomes that axis's ζ_flex block (Engine::set_vibration_modes) instead of R.
   bool vibration_mode_from_data = false;
+  /// The ζ_flex block of the 24/30-state model carries a vibration mode, not the flexure
+  /// (filter.vibration_states on or measured).
+  bool flex_block_is_vibration = false;
+  /// The vibration is a disturbance of the SIMU's outputs, not mounting motion: the attitude match
+  /// sees φ + C̃_bn ζ either way, so it is part of the SIMU's attitude error. Tracked in the ζ_flex
+  /// block (flex_block_is_vibration), u = C̃_bn ζ_flex: estimates and snapshots report the
+  /// attitude exp([u×]) C̃_bn with φ + u's covariance, and the mounting as ζ_stat alone. Not tracked
+  /// (the meter's excess, match_noise_from_data): its variance is added to the reported φ's.
+  bool vibration_is_sensor_output = false;
   core::Vec3 declared_att_vibration_var_b_rad2 = core::Vec3::Zero();  ///< angle above the corner [rad²]
   /// The same for the mean of a match interval's samples (= the above without att_match_mean).
   core::Vec3 declared_att_mean_vibration_var_b_rad2 = core::Vec3::Zero();
