@@ -224,14 +224,9 @@ sim::Scenario motion_inside_cell(bool declared) {
   return sc;
 }
 
-}  // namespace
-
-TEST(VibrationStates, AResonanceCarriedAsStatesGivesTheBoresightAnHonestSigma) {
-  // As white attitude-match noise the 8 Hz mode's samples at 20 Hz look more independent than they
-  // are, and the slow states' σ comes out too large (ζ_stat RMS/σ 0.52–0.93 at 90 s, 30 runs);
-  // carried as the ζ_flex block's resonance the boresight's and φ's σ are within the band, and
-  // both are at least as accurate.
-  const Cell cell = run_cell(motion_inside_cell(true), {"vatt30", "vatt30+vibration_states=on"}, 30);
+/// Variant 1 (the mode as states) against variant 0 (white R) at the end: ζ_stat and φ within
+/// [0.7, 1.4] per axis and no more than 5 % worse on any axis.
+void expect_states_honest_and_no_worse(const Cell& cell) {
   const std::size_t end = cell.r.runs[0][0].t_s.size() - 1;
   for (Quantity q : {Quantity::kZetaStat, Quantity::kPhi}) {
     const AxisStats white = stats_at(cell.r, 0, q, end);
@@ -244,6 +239,17 @@ TEST(VibrationStates, AResonanceCarriedAsStatesGivesTheBoresightAnHonestSigma) {
   }
 }
 
+}  // namespace
+
+TEST(VibrationStates, AResonanceCarriedAsStatesGivesTheBoresightAnHonestSigma) {
+  // As white attitude-match noise the 8 Hz mode's samples at 20 Hz look more independent than they
+  // are, and the slow states' σ comes out too large (ζ_stat RMS/σ 0.52–0.93 at 90 s, 30 runs);
+  // carried as the ζ_flex block's resonance the boresight's and φ's σ are within the band, and
+  // both are at least as accurate.
+  const Cell cell = run_cell(motion_inside_cell(true), {"vatt30", "vatt30+vibration_states=on"}, 30);
+  expect_states_honest_and_no_worse(cell);
+}
+
 TEST(VibrationStates, AModeTheInstallationDoesNotStateIsReadOffTheDataAndCarriedAsStates) {
   // The same cell, the installation silent on vibration: the meter finds the 8 Hz mode on each
   // axis (VibrationMeter::angular_modes) and the ζ_flex block becomes it. Measured white R
@@ -251,16 +257,7 @@ TEST(VibrationStates, AModeTheInstallationDoesNotStateIsReadOffTheDataAndCarried
   const Cell cell =
       run_cell(motion_inside_cell(false),
                {"vatt30+match_noise=measured", "vatt30+match_noise=measured+vibration_states=measured"}, 30);
-  const std::size_t end = cell.r.runs[0][0].t_s.size() - 1;
-  for (Quantity q : {Quantity::kZetaStat, Quantity::kPhi}) {
-    const AxisStats white = stats_at(cell.r, 0, q, end);
-    const AxisStats states = stats_at(cell.r, 1, q, end);
-    for (int a = 0; a < 3; ++a) {  // 30 runs: an RMS within about ±13 % (1σ)
-      EXPECT_GT(states.rms[a] / states.sigma[a], 0.7) << static_cast<int>(q) << " axis " << a;
-      EXPECT_LT(states.rms[a] / states.sigma[a], 1.4) << static_cast<int>(q) << " axis " << a;
-      EXPECT_LT(states.rms[a], 1.05 * white.rms[a]) << static_cast<int>(q) << " axis " << a;
-    }
-  }
+  expect_states_honest_and_no_worse(cell);
 }
 
 TEST(VibrationStates, AResonanceOfTheOutputsIsTrackedAsPartOfTheAttitudeError) {
