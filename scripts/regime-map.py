@@ -10,6 +10,13 @@ the filter never learns the cell. docs/results.md quotes its output.
                         [--variants vatt,vatt-wavelet,vatt+denoise=on,vatt+denoise=auto] [--out DIR]
                         [--declare --wings rigid --kinds motion]   (the installation states the cell's modes)
 
+The variant `best` stands, in each cell, for the setting that is consistent on that structure
+(docs/results.md, "The map with the vibration's source stated"): on the rigid wing
+vatt30+match_noise=measured+vibration_states=measured, on the flexing wing
+vatt30+match_noise=measured+att_match=mean, each +vibration_source=sensor in the sensor-kind
+cells (what an integrator who knows the SIMU's own resonance states; the motion cells state
+nothing about the vibration).
+
 Writes DIR/map.csv (every cell, variant, quantity, time and axis: RMS error, RMS of the filter's
 sigma), DIR/map.md (the tables docs/results.md shows) and DIR/cells/<cell>/ (scenario and the
 montecarlo output).
@@ -100,6 +107,13 @@ def scenario_text(kind, band, amp, wing, inst_path=None):
     return "\n".join(lines) + "\n"
 
 
+def best_variant(kind, wing):
+    """What `best` means in a cell (see the module comment)."""
+    v = ("vatt30+match_noise=measured+vibration_states=measured" if wing == "rigid"
+         else "vatt30+match_noise=measured+att_match=mean")
+    return v + ("+vibration_source=sensor" if kind == "sensor" else "")
+
+
 def read_table5(path, variants):
     """{(variant, quantity, t_s): (rms[3], sigma[3])}"""
     out = {}
@@ -118,7 +132,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--tadds", default=os.path.join(ROOT, "build", "src", "cli", "tadds"))
     ap.add_argument("--runs", type=int, default=30)
-    ap.add_argument("--variants", default="vatt,vatt-wavelet,vatt+denoise=on,vatt+denoise=auto")
+    ap.add_argument("--variants", default="vatt,vatt-wavelet,vatt+denoise=on,vatt+denoise=auto",
+                    help="comma-separated, vatt first; `best`: the consistent setting of each cell's structure")
     ap.add_argument("--table5", default="sensor_above_5x_flexing",
                     help="cell whose full Table 5 (phi per axis at every instant) map.md ends with")
     ap.add_argument("--amplitudes", default="1,2,5,10,20")
@@ -156,8 +171,9 @@ def main():
             declared_installation(b, m, w, inst_path)
         with open(sc, "w") as f:
             f.write(scenario_text(k, b, m, w, inst_path))
+        run_as = ",".join(best_variant(k, w) if v == "best" else v for v in variants)
         cmd = [a.tadds, "--log-level", "warn", "montecarlo", "--scenario", sc, "--runs", str(a.runs), "--variants",
-               a.variants, "--no-plots", "--out", os.path.join(d, "mc")] + a.extra.split()
+               run_as, "--no-plots", "--out", os.path.join(d, "mc")] + a.extra.split()
         r = subprocess.run(cmd, capture_output=True, text=True)
         if r.returncode != 0:
             sys.exit(f"regime-map: cell {name} failed ({' '.join(cmd)}):\n{r.stderr}")
@@ -215,6 +231,16 @@ def main():
                             qs = [r / s for r, s in zip(rms, sig)]
                             cols.append(f"{norm(rms):.2f} ({min(qs):.1f}–{max(qs):.1f})")
                     md.append(f"| {w} | {k} | {b} | {m}× | " + " | ".join(cols) + " |")
+    # cells in the band [0.7, 1.4] on every axis, per variant and quantity
+    checks = [("zeta_stat", 90.0), ("zeta", 90.0), ("phi", 90.0), ("zeta_stat", 30.0)]
+    md += ["", f"Cells (of {len(cells)}) with RMS/σ within [0.7, 1.4] on every axis", "",
+           "| variant | " + " | ".join(f"{q} {t:g} s" for q, t in checks) + " |", "|" + " --- |" * (len(checks) + 1)]
+    for v in variants:
+        counts = []
+        for q, t in checks:
+            counts.append(sum(1 for res in results.values()
+                              if all(0.7 <= r / s <= 1.4 for r, s in zip(*res[(v, q, t)]))))
+        md.append(f"| {v} | " + " | ".join(str(c) for c in counts) + " |")
     cell = next((c for c in results if "_".join([c[0], c[1], f"{c[2]}x", c[3]]) == a.table5), None)
     if cell:
         res = results[cell]
