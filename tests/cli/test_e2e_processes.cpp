@@ -138,8 +138,11 @@ TEST(EndToEnd, RestartedAlignerResumesFromItsStateFiles) {
     }
     return pid;
   };
-  const std::string align =
-      "align --installation " + inst + " --exit-when-done --out-dir " + (d / "states").string() + args;
+  // The aligners on UDP only: a restarted participant gets the killed one's participant id and so
+  // its shared-memory port, which the MINS process still has open (fastdds shm clean below cannot
+  // remove it), and the reliable MINS data then went to the dead port (CI: 0 MINS samples taken).
+  const std::string align = "align --installation " + inst + " --exit-when-done --out-dir " + (d / "states").string() +
+                            " --qos-participant tadds.participant.loopback_udp" + args;
   const pid_t a1 = spawn(align, d / "align1.log");
   std::this_thread::sleep_for(std::chrono::seconds(2));
   const double start_at =
