@@ -46,9 +46,11 @@ void add_align_config_options(CLI::App& sub, AlignOptions& o) {
                  "measured the mode the data shows on each axis (with --match-noise measured)")
       ->check(CLI::IsMember({"off", "on", "measured"}));
   sub.add_option("--vibration-source", o.vibration_source,
-                 "for every station, with --vibration-states on|measured: motion (the mounting vibrates) or sensor "
-                 "(the SIMU's outputs carry the resonance: it is reported in the attitude error, not the mounting)")
-      ->check(CLI::IsMember({"motion", "sensor"}));
+                 "for every station: motion (the SIMU vibrates: what denoising removes is given back to its "
+                 "reported attitude) or sensor (the SIMU's outputs carry the resonance: with --vibration-states "
+                 "on|measured or --match-noise measured it is reported in the attitude error, not the mounting); "
+                 "unstated: neither")
+      ->check(CLI::IsMember({"unstated", "motion", "sensor"}));
   sub.add_option("--output-rate", o.output_rate_hz, "Estimates per second of SIMU time (overrides the installation)")
       ->check(CLI::NonNegativeNumber);
   sub.add_option("--vel-rate", o.vel_rate_hz, "Velocity-matching rate [Hz] (overrides the installation)")
@@ -118,7 +120,7 @@ config::Installation installation_of(const AlignOptions& o) {
     if (o.match_noise) f.match_noise_measured = *o.match_noise == "measured";
     if (o.att_match) f.att_match_mean = *o.att_match == "mean";
     if (o.vibration_states) f.vibration_states = config::vibration_states_from_string(*o.vibration_states);
-    if (o.vibration_source) f.vibration_source_sensor = *o.vibration_source == "sensor";
+    if (o.vibration_source) f.vibration_source = config::vibration_source_from_string(*o.vibration_source);
     if (o.output_rate_hz) f.output_rate_hz = *o.output_rate_hz;
     if (o.vel_rate_hz) f.vel_rate_hz = *o.vel_rate_hz;
     if (o.att_rate_hz) f.att_rate_hz = *o.att_rate_hz;

@@ -30,7 +30,7 @@ struct AlignOptions {
   std::optional<std::string> match_noise;       // installation | measured
   std::optional<std::string> att_match;         // point | mean
   std::optional<std::string> vibration_states;  // off | on | measured
-  std::optional<std::string> vibration_source;  // motion | sensor
+  std::optional<std::string> vibration_source;  // unstated | motion | sensor
   std::optional<double> output_rate_hz, vel_rate_hz, att_rate_hz, propagation_step_s, mins_wait_s;
   bool strict = false;
   std::vector<std::uint32_t> sensor_ids;  ///< the stations aligned (default: every station live, the first offline)

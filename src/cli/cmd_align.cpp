@@ -66,7 +66,8 @@ int run_offline(const AlignOptions& o) {
       fmt::format("tadds align --offline: model {}, MINS {}, SIMU {}", station.filter.model, o.mins_path, o.simu_path),
       fmt::format("installation {} station {} (sensor_id {}); frames and conventions: idl/AlignmentState.idl",
                   inst.source, station.name, sensor_id)};
-  if (station.filter.vibration_states != config::VibrationStates::kOff && station.filter.vibration_source_sensor)
+  if (station.filter.vibration_states != config::VibrationStates::kOff &&
+      station.filter.vibration_source == config::VibrationSource::kSensor)
     comments.push_back(fmt::format(
         "filter.vibration_states {}, vibration_source sensor: the tracked resonance of the SIMU's outputs is "
         "taken out of its attitude and counted in phi's sigma; zeta is the static mounting",
@@ -76,6 +77,10 @@ int run_offline(const AlignOptions& o) {
         "filter.vibration_states {}: zeta_flex is the vibration angle, zeta the instantaneous mounting (score it "
         "with tadds evaluate --zeta-with-vibration)",
         config::to_string(station.filter.vibration_states)));
+  if (station.filter.vibration_source == config::VibrationSource::kMotion)
+    comments.push_back(
+        "filter.vibration_source motion: what denoising removes from the SIMU's increments is given back to its "
+        "attitude (and, with vibration_states, to zeta)");
   io::StateCsvWriter out(o.out_path, comments);
   pipeline::AlignmentEstimate last;
   bool any = false;

@@ -158,6 +158,25 @@ VibrationStates vibration_states_from_string(const std::string& s) {
   throw Error(fmt::format("vibration_states '{}': one of off, on, measured", s));
 }
 
+std::string to_string(VibrationSource v) {
+  switch (v) {
+    case VibrationSource::kUnstated:
+      return "unstated";
+    case VibrationSource::kMotion:
+      return "motion";
+    case VibrationSource::kSensor:
+      return "sensor";
+  }
+  return "?";
+}
+
+VibrationSource vibration_source_from_string(const std::string& s) {
+  if (s == "unstated") return VibrationSource::kUnstated;
+  if (s == "motion") return VibrationSource::kMotion;
+  if (s == "sensor") return VibrationSource::kSensor;
+  throw Error(fmt::format("vibration_source '{}': one of unstated, motion, sensor", s));
+}
+
 // ---- validation (SI in memory; the messages give the file's key and unit) ---------------------------
 
 namespace {
@@ -190,7 +209,8 @@ void validate_filter(const FilterSettings& f, double rate_hz, const std::string&
 
 void check_vibration_states(const StationSpec& s) {
   const VibrationStates v = s.filter.vibration_states;
-  if (v == VibrationStates::kOff && s.filter.vibration_source_sensor && !s.filter.match_noise_measured)
+  if (v == VibrationStates::kOff && s.filter.vibration_source == VibrationSource::kSensor &&
+      !s.filter.match_noise_measured)
     throw Error(
         "filter.vibration_source: sensor needs vibration_states: on or measured, or match_noise: measured (the "
         "vibration it describes)");
@@ -364,11 +384,11 @@ class InstallationReader {
       }
     }
     if (n["vibration_source"]) {
-      const std::string m = r_.get_string(n, p, "vibration_source", "");
-      if (m != "motion" && m != "sensor")
-        r_.fail(n["vibration_source"], YamlReader::join(p, "vibration_source"),
-                fmt::format("vibration_source '{}': one of motion, sensor", m));
-      f.vibration_source_sensor = m == "sensor";
+      try {
+        f.vibration_source = vibration_source_from_string(r_.get_string(n, p, "vibration_source", ""));
+      } catch (const Error& e) {
+        r_.fail(n["vibration_source"], YamlReader::join(p, "vibration_source"), e.what());
+      }
     }
     if (n["denoise"]) {
       try {
@@ -583,7 +603,8 @@ void emit_filter(YAML::Emitter& e, const FilterSettings& f) {
   if (f.att_match_mean) e << YAML::Key << "att_match" << YAML::Value << "mean";
   if (f.vibration_states != VibrationStates::kOff)
     e << YAML::Key << "vibration_states" << YAML::Value << to_string(f.vibration_states);
-  if (f.vibration_source_sensor) e << YAML::Key << "vibration_source" << YAML::Value << "sensor";
+  if (f.vibration_source != VibrationSource::kUnstated)
+    e << YAML::Key << "vibration_source" << YAML::Value << to_string(f.vibration_source);
   e << YAML::Key << "vel_rate_hz" << YAML::Value << f.vel_rate_hz;
   e << YAML::Key << "att_rate_hz" << YAML::Value << f.att_rate_hz;
   e << YAML::Key << "propagation_step_s" << YAML::Value << f.propagation_step_s;

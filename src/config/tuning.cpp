@@ -299,7 +299,8 @@ pipeline::AlignerConfig aligner_config(const StationSpec& s, const MinsSpec& min
   // the data's mode once the meter has seen it (Aligner)
   a.vibration_mode_from_data = f.vibration_states == VibrationStates::kMeasured;
   a.flex_block_is_vibration = f.vibration_states != VibrationStates::kOff;
-  a.vibration_is_sensor_output = f.vibration_source_sensor;
+  a.vibration_is_sensor_output = f.vibration_source == VibrationSource::kSensor;
+  a.denoised_motion_restored = f.vibration_source == VibrationSource::kMotion;
   a.declared_att_vibration_var_b_rad2 = model_angle_variance_above_meter(s, 1);
   a.declared_att_mean_vibration_var_b_rad2 = model_angle_variance_above_meter(s, att_mean_samples(s));
   a.declared_vel_vibration_var_a_mps2 = model_velocity_variance_above_meter(s);

@@ -149,6 +149,10 @@ void AlignerConfig::validate() const {
     throw Error(
         "aligner config: vibration_is_sensor_output needs the mode as states (flex_block_is_vibration) or the "
         "measured match noise (match_noise_from_data)");
+  if (denoised_motion_restored && vibration_is_sensor_output)
+    throw Error("aligner config: denoised_motion_restored and vibration_is_sensor_output exclude each other");
+  if (!(removed_motion_tau_s > 0.0 && removed_motion_tau_s <= 100.0))
+    throw Error(fmt::format("aligner config: removed_motion_tau_s {} s outside (0, 100]", removed_motion_tau_s));
   if (vibration_mode_from_data && (!match_noise_from_data || !(m == StateModel::kVAtt24 || m == StateModel::kVAtt30)))
     throw Error(
         "aligner config: vibration_mode_from_data needs match_noise_from_data (the meter) and the 24- or 30-state "
@@ -189,6 +193,11 @@ struct Aligner::Impl {
   std::vector<core::ImuIncrement> den_out;
   NavBuffer nav;
   std::deque<core::ImuIncrement> pending;
+  // denoised_motion_restored: the raw samples in the denoiser (their denoised twins come out
+  // delay_samples() later, same stamps), δ_b after each denoised sample not yet processed, and δ_b
+  std::deque<core::ImuIncrement> raw_in_denoiser;
+  std::deque<std::pair<TimeNs, Vec3>> removed_angle;
+  Vec3 removed_b_rad = Vec3::Zero();
   EstimateFn on_estimate;
   LogFn on_log;
   InnovationFn on_innovation;
@@ -450,6 +459,26 @@ struct Aligner::Impl {
           "sensor " + std::to_string(cfg.sensor_id) + ": denoiser refused " + describe(s) + ": " + e.what());
       return;
     }
+    if (cfg.denoised_motion_restored) raw_in_denoiser.push_back(s);
+    take_denoised();
+  }
+
+  /// den_out to pending; with denoised_motion_restored, δ_b ← a δ_b + (dθ_raw − dθ_denoised),
+  /// a = exp(−dt/τ): the removed band (above the cascade's edges, ~10 Hz and up) passes, what the
+  /// cascade's passband ripple leaves at low frequency does not accumulate.
+  void take_denoised() {
+    if (cfg.denoised_motion_restored) {
+      for (const core::ImuIncrement& d : den_out) {
+        while (!raw_in_denoiser.empty() && raw_in_denoiser.front().stamp_ns < d.stamp_ns) raw_in_denoiser.pop_front();
+        Vec3 r = Vec3::Zero();
+        if (!raw_in_denoiser.empty() && raw_in_denoiser.front().stamp_ns == d.stamp_ns) {
+          r = raw_in_denoiser.front().dtheta_b_rad - d.dtheta_b_rad;
+          raw_in_denoiser.pop_front();
+        }
+        removed_b_rad = std::exp(-d.dt_s / cfg.removed_motion_tau_s) * removed_b_rad + r;
+        removed_angle.emplace_back(d.stamp_ns, removed_b_rad);
+      }
+    }
     pending.insert(pending.end(), den_out.begin(), den_out.end());
   }
 
@@ -463,7 +492,9 @@ struct Aligner::Impl {
                                e.what() + "); its samples are dropped");
       den->reset();
     }
-    pending.insert(pending.end(), den_out.begin(), den_out.end());
+    take_denoised();
+    raw_in_denoiser.clear();  // a new segment: the high-pass starts again
+    removed_b_rad.setZero();
   }
 
   void restart() {
@@ -490,6 +521,12 @@ struct Aligner::Impl {
 
   void process_one(const core::ImuIncrement& s, const core::NavSample* m) {
     now_ns = s.stamp_ns;
+    if (cfg.denoised_motion_restored) {
+      while (!removed_angle.empty() && removed_angle.front().first < s.stamp_ns) removed_angle.pop_front();
+      const bool have = !removed_angle.empty() && removed_angle.front().first == s.stamp_ns;
+      engine->removed_motion_b_rad = have ? removed_angle.front().second : Vec3::Zero();
+      if (have) removed_angle.pop_front();
+    }
     stale = m == nullptr;
     if (!engine->initialized) {
       if (m == nullptr || (m->validity & kNavNeededForInit) != kNavNeededForInit) {
@@ -715,6 +752,9 @@ void Aligner::reset() {
   if (i.vib) i.vib->reset();
   i.probe_raw.clear();
   i.pending.clear();
+  i.raw_in_denoiser.clear();
+  i.removed_angle.clear();
+  i.removed_b_rad.setZero();
   i.nav.clear();
   i.have_last = false;
   i.engine->initialized = false;

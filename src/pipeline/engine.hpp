@@ -104,6 +104,9 @@ class EngineBase {
   /// The angle variance (SIMU axes, rad²) of a disturbance of the SIMU's outputs that no state
   /// tracks (AlignerConfig::vibration_is_sensor_output): part of the reported attitude's error.
   Vec3 output_disturbance_var_b_rad2 = Vec3::Zero();
+  /// The SIMU's motion denoising took out of the sample being processed, as an angle in SIMU axes
+  /// (AlignerConfig::denoised_motion_restored): given back to the reported attitude.
+  Vec3 removed_motion_b_rad = Vec3::Zero();
   filter::UpdateCounters vel_c, att_c;
   Aligner::InnovationFn on_innovation;  // set by the Aligner (may be empty)
 
@@ -489,6 +492,9 @@ class Engine final : public EngineBase {
         return Quat(core::rotvec_to_dcm(u) * C_bn).normalized();
       }
     }
+    // the attitude the SIMU's raw increments carry on top of the denoised ones: C_bn exp([δ_b×])
+    if (cfg_.denoised_motion_restored)
+      return Quat(nav_.q_bn.toRotationMatrix() * core::rotvec_to_dcm(removed_motion_b_rad)).normalized();
     return nav_.q_bn;
   }
   /// Covariance of the reported attitude's error: P_φφ, or that of φ + C̃_bn ζ_flex, plus an
@@ -514,6 +520,9 @@ class Engine final : public EngineBase {
     const Cov& P = ekf_.P();
     if constexpr (filter::kHasZeta<L>) {
       zeta = filter::AttitudeMatch::zeta<L>(ekf_.x());
+      // the total mounting holds the vibration where the block is it; the part denoising took out
+      // is the body turning against the smooth b frame: C_ab = exp(−[δ_b×]) C_ab,smooth
+      if (cfg_.denoised_motion_restored && cfg_.flex_block_is_vibration) zeta -= removed_motion_b_rad;
       pz = P.template block<3, 3>(L::kZetaStat, L::kZetaStat);
       if (sensor_output()) {  // the block is not the mounting's: ζ is ζ_stat
         zeta = ekf_.x().template segment<3>(L::kZetaStat);

@@ -27,7 +27,7 @@ config::StationSpec station_of(const MonteCarloConfig& cfg, const VariantSpec& v
   if (v.match_noise_measured) st.filter.match_noise_measured = *v.match_noise_measured;
   if (v.att_match_mean) st.filter.att_match_mean = *v.att_match_mean;
   if (v.vibration_states) st.filter.vibration_states = *v.vibration_states;
-  if (v.vibration_source_sensor) st.filter.vibration_source_sensor = *v.vibration_source_sensor;
+  if (v.vibration_source) st.filter.vibration_source = *v.vibration_source;
   if (cfg.settings) cfg.settings(st.filter);
   return st;
 }
@@ -70,8 +70,8 @@ void run_variant(const MonteCarloConfig& cfg, const VariantSpec& v, const sim::S
   }
   // With a vibration mode (of the mounting) in the ζ_flex block the model's total ζ is the
   // instantaneous mounting, vibration included.
-  const bool zeta_with_vibration =
-      st.filter.vibration_states != config::VibrationStates::kOff && !st.filter.vibration_source_sensor;
+  const bool zeta_with_vibration = st.filter.vibration_states != config::VibrationStates::kOff &&
+                                   st.filter.vibration_source != config::VibrationSource::kSensor;
   core::TimeNs last = std::numeric_limits<core::TimeNs>::min();
   a.set_estimate_callback([&](const pipeline::AlignmentEstimate& e) {
     if (e.stamp_ns % grid != 0 || e.stamp_ns == last) return;  // health-change extras and the final repeat
@@ -152,13 +152,17 @@ VariantSpec variant_spec(const std::string& name) {
       } catch (const Error& e) {
         throw Error("variant '" + name + "': " + e.what());
       }
-    } else if (key == "vibration_source" && (value == "motion" || value == "sensor")) {
-      v.vibration_source_sensor = value == "sensor";
+    } else if (key == "vibration_source") {
+      try {
+        v.vibration_source = config::vibration_source_from_string(value);
+      } catch (const Error& e) {
+        throw Error("variant '" + name + "': " + e.what());
+      }
     } else {
       throw Error("variant '" + name +
                   "': after the model only +denoise=off|on|auto, "
                   "+match_noise=installation|measured, +att_match=point|mean, +vibration_states=off|on|measured and "
-                  "+vibration_source=motion|sensor are accepted");
+                  "+vibration_source=unstated|motion|sensor are accepted");
     }
     at = next;
   }

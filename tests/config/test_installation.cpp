@@ -156,10 +156,22 @@ TEST(Installation, VibrationStatesAreOffOnOrMeasured) {
                                                  "structure: {model: rigid}\n    filter: {match_noise: measured, "
                                                  "vibration_states: measured, vibration_source: sensor}"),
                                             "t.yaml");
-  EXPECT_TRUE(parse_installation(installation_to_yaml(s), "t.yaml").stations[0].filter.vibration_source_sensor);
+  EXPECT_EQ(parse_installation(installation_to_yaml(s), "t.yaml").stations[0].filter.vibration_source,
+            config::VibrationSource::kSensor);
   EXPECT_TRUE(config::aligner_config(s, 3).vibration_is_sensor_output);
+  EXPECT_FALSE(config::aligner_config(s, 3).denoised_motion_restored);
+  // `motion`: the motion denoising removes goes back to the reported attitude; the default states neither
+  const Installation mo = parse_installation(
+      with("structure: {model: rigid}", "structure: {model: rigid}\n    filter: {vibration_source: motion}"), "t.yaml");
+  EXPECT_EQ(parse_installation(installation_to_yaml(mo), "t.yaml").stations[0].filter.vibration_source,
+            config::VibrationSource::kMotion);
+  EXPECT_TRUE(config::aligner_config(mo, 3).denoised_motion_restored);
+  EXPECT_FALSE(config::aligner_config(mo, 3).vibration_is_sensor_output);
+  EXPECT_EQ(a.stations[0].filter.vibration_source, config::VibrationSource::kUnstated);
+  EXPECT_EQ(installation_to_yaml(a).find("vibration_source"), std::string::npos);
+  EXPECT_FALSE(config::aligner_config(a, 3).denoised_motion_restored);
   EXPECT_NE(error_of(with("{model: rigid}", "{model: rigid}\n    filter: {vibration_source: gyro}"))
-                .find("vibration_source 'gyro': one of motion, sensor"),
+                .find("vibration_source 'gyro': one of unstated, motion, sensor"),
             std::string::npos);
   EXPECT_EQ(
       error_of(with("{model: rigid}", "{model: rigid}\n    filter: {vibration_states: guessed}")),

@@ -333,9 +333,75 @@ TEST(VibrationStates, RefusedWhereTheBlockIsTheFlexureOrNoModeIsStated) {
   config::StationSpec src = st;  // the source describes a mode carried as states, or a measured one
   src.filter.vibration_states = config::VibrationStates::kOff;
   src.filter.match_noise_measured = false;
-  src.filter.vibration_source_sensor = true;
+  src.filter.vibration_source = config::VibrationSource::kSensor;
   refused(src, "vibration_source: sensor needs vibration_states");
   config::StationSpec m = st;
   m.filter.att_match_mean = true;
   refused(m, "att_match: point");
+}
+
+TEST(DenoiseRestore, TheMotionDenoisingRemovesIsGivenBackToTheReportedAttitude) {
+  // A 20 Hz mode of the SIMU's mounting, 0.5′ (the map's rigid "motion above" at 5×): the cascade
+  // takes it out of the increments, so the denoised attitude lacks the SIMU's real vibration.
+  // Stated as motion, what it removed is given back to the reported attitude (and to the total
+  // mounting, whose ζ_flex block is the vibration): φ and ζ are no worse than on raw data (10
+  // runs at 90 s: 0.10′ against 0.22′; denoised without the restore 0.76′), and the boresight
+  // keeps denoising's gain — the filter is the same one, only the report differs.
+  const std::string base = "vatt30+match_noise=measured+vibration_states=measured";
+  const Cell cell = run_cell(match_rate_motion_cell(0.5),
+                             {base, base + "+denoise=on", base + "+vibration_source=motion+denoise=on"}, 10);
+  const std::size_t end = index_at(cell.r, 90.0);
+  for (Quantity q : {Quantity::kPhi, Quantity::kZeta}) {
+    const double off = stats_at(cell.r, 0, q, end).rms.norm(), on = stats_at(cell.r, 1, q, end).rms.norm(),
+                 restored = stats_at(cell.r, 2, q, end).rms.norm();
+    std::printf("quantity %d: off %.3f' on %.3f' restored %.3f'\n", static_cast<int>(q), off / units::arcmin(1),
+                on / units::arcmin(1), restored / units::arcmin(1));
+    EXPECT_GT(on, 1.5 * off) << static_cast<int>(q);  // what denoising costs without the restore
+    EXPECT_LT(restored, 1.05 * off) << static_cast<int>(q);
+  }
+  EXPECT_LT(cell.rms_zeta_stat(1), 0.7 * cell.rms_zeta_stat(0));
+  for (std::size_t i = 0; i < 10; ++i) {
+    const pipeline::AlignmentEstimate &on = cell.r.runs[1][i].final_estimate,
+                                      &restored = cell.r.runs[2][i].final_estimate;
+    EXPECT_EQ((restored.zeta_stat_rad - on.zeta_stat_rad).norm(), 0.0) << i;
+    EXPECT_EQ((restored.zeta_stat_sigma_rad - on.zeta_stat_sigma_rad).norm(), 0.0) << i;
+    EXPECT_GT((restored.q_bn.coeffs() - on.q_bn.coeffs()).norm(), 0.0) << i;
+  }
+}
+
+TEST(DenoiseRestore, WithoutVibrationTheRestoreIsTheSensorNoiseTheCascadeRemoved) {
+  // No vibration: what the cascade removes is sensor noise (all of it above its edges, and what
+  // its thresholds take below them); given back, high-passed (0.5 s), it is the raw data's noise
+  // again — a few thousandths of an arcminute, nothing that grows: no drift through the turns.
+  const std::string base = ::testing::TempDir() + "/tadds_restore_still_" + std::to_string(::getpid());
+  write_rigid_installation(base + "_inst.yaml", "");
+  std::ofstream(base + ".yaml") << "name: cell\ninstallation: " << base << "_inst.yaml\n"
+                                << "truth:\n  - sensor_id: 1\n    misalignment_deg: [0.5, 1.0, 1.0]\n"
+                                << "    structure: {model: rigid, vibration: {angular: [], linear: []}}\n";
+  const sim::Scenario sc = sim::load_scenario(base + ".yaml");
+  std::remove((base + ".yaml").c_str());
+  std::remove((base + "_inst.yaml").c_str());
+  const Cell cell = run_cell(sc, {"vatt30+denoise=on", "vatt30+vibration_source=motion+denoise=on"}, 4);
+  double worst = 0.0, sum2 = 0.0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const RunSeries &on = cell.r.runs[0][i], &restored = cell.r.runs[1][i];
+    ASSERT_EQ(on.t_s.size(), restored.t_s.size());
+    for (std::size_t k = 0; k < on.t_s.size(); ++k) {
+      const double d = (restored.phi_err[k] - on.phi_err[k]).norm();
+      worst = std::max(worst, d);
+      sum2 += d * d;
+      ++n;
+    }
+  }
+  const std::size_t at = index_at(cell.r, 90.0);
+  const double phi_on = stats_at(cell.r, 0, Quantity::kPhi, at).rms.norm(),
+               phi_restored = stats_at(cell.r, 1, Quantity::kPhi, at).rms.norm();
+  std::printf("attitude change: rms %.4f', largest %.4f'; phi at 90 s %.4f' -> %.4f'\n",
+              std::sqrt(sum2 / static_cast<double>(n)) / units::arcmin(1), worst / units::arcmin(1),
+              phi_on / units::arcmin(1), phi_restored / units::arcmin(1));
+  EXPECT_GT(worst, 0.0);
+  EXPECT_LT(std::sqrt(sum2 / static_cast<double>(n)), units::arcmin(0.01));
+  EXPECT_LT(worst, units::arcmin(0.03));
+  EXPECT_LT(phi_restored, 1.1 * phi_on);
 }

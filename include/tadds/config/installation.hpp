@@ -80,6 +80,13 @@ std::string to_string(VibrationStates v);
 /// "off" / "on" / "measured"; throws tadds::Error naming the accepted words.
 VibrationStates vibration_states_from_string(const std::string& s);
 
+/// What the SIMU's vibration above the matches is, as the installation states it (one SIMU's data
+/// cannot tell): `unstated`, `motion` of its mounting, or a disturbance of its outputs (`sensor`).
+enum class VibrationSource { kUnstated, kMotion, kSensor };
+std::string to_string(VibrationSource v);
+/// "unstated" / "motion" / "sensor"; throws tadds::Error naming the accepted words.
+VibrationSource vibration_source_from_string(const std::string& s);
+
 /// The filter of a station. The model names are those of config::model_choices() (tuning.hpp):
 /// v, vatt, vatt-rw, vatt18, vatt24, vatt30, vatt-wavelet.
 struct FilterSettings {
@@ -95,12 +102,14 @@ struct FilterSettings {
   /// (pipeline::VibrationMeter, so `match_noise: measured`). A rigid structure only (the block is
   /// the wing's flexure otherwise), point matching.
   VibrationStates vibration_states = VibrationStates::kOff;
-  /// `vibration_source: sensor` (with vibration_states on or measured): the mode is a disturbance of
-  /// the SIMU's outputs (its own resonance), not motion of its mounting — the attitude match cannot
-  /// tell the two apart, the installation can. The tracked oscillation is then reported as part of
-  /// the SIMU's attitude error (and removed from its attitude), not of the mounting. Default
-  /// `motion`.
-  bool vibration_source_sensor = false;
+  /// `vibration_source`. `sensor` (with vibration_states on or measured, or match_noise: measured):
+  /// the mode is a disturbance of the SIMU's outputs (its own resonance), not motion of its
+  /// mounting — the attitude match cannot tell the two apart, the installation can. The tracked
+  /// oscillation is then reported as part of the SIMU's attitude error (and removed from its
+  /// attitude), not of the mounting. `motion`: the vibration is the SIMU's; where denoising removes
+  /// it from the filter's inputs it is given back to the reported attitude. Default `unstated`
+  /// (neither).
+  VibrationSource vibration_source = VibrationSource::kUnstated;
   double vel_rate_hz = 5.0;                    ///< velocity-matching rate (0: off)
   double att_rate_hz = 20.0;                   ///< attitude-matching rate (0: off; V has none)
   double propagation_step_s = 0.02;            ///< covariance propagation step (0: every SIMU sample)

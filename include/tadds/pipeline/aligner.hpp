@@ -108,6 +108,14 @@ struct AlignerConfig {
   /// attitude exp([u×]) C̃_bn with φ + u's covariance, and the mounting as ζ_stat alone. Not tracked
   /// (the meter's excess, match_noise_from_data): its variance is added to the reported φ's.
   bool vibration_is_sensor_output = false;
+  /// The vibration is the SIMU's motion: what denoising takes out of its increments (raw − denoised,
+  /// integrated to an angle δ_b and high-passed with removed_motion_tau_s) is given back to the
+  /// reported attitude, C_bn = C̃_bn exp([δ_b×]), and, where the ζ_flex block is the vibration
+  /// (flex_block_is_vibration), to the total mounting, ζ − δ_b. The filter itself runs on the
+  /// denoised data; δ_b's own error (the sensor noise above the cascade's edges, integrated) is not
+  /// in σ. No effect without denoising.
+  bool denoised_motion_restored = false;
+  double removed_motion_tau_s = 0.5;  ///< the high-pass of δ_b [s]: the removed band lies above ~10 Hz
   core::Vec3 declared_att_vibration_var_b_rad2 = core::Vec3::Zero();  ///< angle above the corner [rad²]
   /// The same for the mean of a match interval's samples (= the above without att_match_mean).
   core::Vec3 declared_att_mean_vibration_var_b_rad2 = core::Vec3::Zero();

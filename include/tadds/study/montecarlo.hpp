@@ -39,8 +39,7 @@ struct VariantSpec {
   std::optional<bool> match_noise_measured;  ///< match noise from the data (default: the installation's)
   std::optional<config::VibrationStates>
       vibration_states;  ///< a vibration mode as states (default: the installation's)
-  std::optional<bool>
-      vibration_source_sensor;  ///< that mode a disturbance of the outputs (default: the installation's)
+  std::optional<config::VibrationSource> vibration_source;  ///< what the vibration is (default: the installation's)
 };
 /// "MODEL", then optionally "+denoise=off|on|auto", "+match_noise=installation|measured" and
 /// "+att_match=point|mean" (the installation's filter.model, filter.denoise, filter.match_noise and
