@@ -13,9 +13,10 @@ the filter never learns the cell. docs/results.md quotes its output.
 The variant `best` stands, in each cell, for the setting that is consistent on that structure
 (docs/results.md, "The map with the vibration's source stated"): on the rigid wing
 vatt30+match_noise=measured+vibration_states=measured, on the flexing wing
-vatt30+match_noise=measured+att_match=mean, each +vibration_source=sensor in the sensor-kind
-cells (what an integrator who knows the SIMU's own resonance states; the motion cells state
-nothing about the vibration).
+vatt30+match_noise=measured+att_match=mean, each with the cell's kind stated as
++vibration_source=motion|sensor (what an integrator who knows whether the SIMU's resonance is its
+own states; the filter still learns nothing else of the cell). `best+KEY=VALUE` adds to it, e.g.
+best+denoise=on.
 
 Writes DIR/map.csv (every cell, variant, quantity, time and axis: RMS error, RMS of the filter's
 sigma), DIR/map.md (the tables docs/results.md shows) and DIR/cells/<cell>/ (scenario and the
@@ -111,7 +112,7 @@ def best_variant(kind, wing):
     """What `best` means in a cell (see the module comment)."""
     v = ("vatt30+match_noise=measured+vibration_states=measured" if wing == "rigid"
          else "vatt30+match_noise=measured+att_match=mean")
-    return v + ("+vibration_source=sensor" if kind == "sensor" else "")
+    return v + f"+vibration_source={kind}"
 
 
 def read_table5(path, variants):
@@ -171,7 +172,7 @@ def main():
             declared_installation(b, m, w, inst_path)
         with open(sc, "w") as f:
             f.write(scenario_text(k, b, m, w, inst_path))
-        run_as = ",".join(best_variant(k, w) if v == "best" else v for v in variants)
+        run_as = ",".join(best_variant(k, w) + v[4:] if v.split("+")[0] == "best" else v for v in variants)
         cmd = [a.tadds, "--log-level", "warn", "montecarlo", "--scenario", sc, "--runs", str(a.runs), "--variants",
                run_as, "--no-plots", "--out", os.path.join(d, "mc")] + a.extra.split()
         r = subprocess.run(cmd, capture_output=True, text=True)
@@ -241,6 +242,28 @@ def main():
             counts.append(sum(1 for res in results.values()
                               if all(0.7 <= r / s <= 1.4 for r, s in zip(*res[(v, q, t)]))))
         md.append(f"| {v} | " + " | ".join(str(c) for c in counts) + " |")
+    # `denoise: auto` against the better of off and on, for each V with V+denoise=on and V+denoise=auto
+    for v in variants:
+        on, au = v + "+denoise=on", v + "+denoise=auto"
+        if "+denoise=" in v or on not in variants or au not in variants:
+            continue
+        figs = [(q, t) for q in ("phi", "zeta_stat", "zeta") for t in (30.0, 90.0)]
+        md += ["", f"`{au}` against the better of `{v}` (off) and `{on}`: |e| ratio per figure, worst over the "
+               "cell's six (φ, ζ_stat, ζ at 30 and 90 s); on / off alongside", "",
+               "| wing | kind | band | A | on / off (range) | auto / better (worst) |", "|" + " --- |" * 6]
+        within = total = 0
+        for w in a.wings.split(","):
+            for k in a.kinds.split(","):
+                for b in a.bands.split(","):
+                    for m in amps:
+                        res = results[(k, b, m, w)]
+                        e = {x: [norm(res[(x, q, t)][0]) for q, t in figs] for x in (v, on, au)}
+                        r_on = [n / o for n, o in zip(e[on], e[v])]
+                        r_au = [x / min(o, n) for x, o, n in zip(e[au], e[v], e[on])]
+                        within += sum(r <= 1.05 for r in r_au)
+                        total += len(r_au)
+                        md.append(f"| {w} | {k} | {b} | {m}× | {min(r_on):.2f}–{max(r_on):.2f} | {max(r_au):.3f} |")
+        md += ["", f"Figures where `{au}` is within 5 % of the better of off and on: {within} of {total}."]
     cell = next((c for c in results if "_".join([c[0], c[1], f"{c[2]}x", c[3]]) == a.table5), None)
     if cell:
         res = results[cell]
