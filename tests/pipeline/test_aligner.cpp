@@ -383,6 +383,33 @@ TEST(Aligner, DenoisedSamplesKeepTheirTimeStamps) {
   EXPECT_LT(phi_error(s, est.back()).norm(), arcmin(1.0));
 }
 
+TEST(Aligner, TheMotionGivenBackStartsAgainWithEachSegment) {
+  // denoised_motion_restored across a restart (a 0.5 s gap at 10 s): each segment's removed angle
+  // starts from zero. Without vibration it is the sensor noise the cascade removed, plus its
+  // transient at a segment's start (the boundary extension, decaying with the 0.5 s high-pass):
+  // the attitude moves by at most 0.02′ (0.1′ in the second after a restart), the filter's own
+  // states not at all.
+  test::RigidScene lg = scene30();
+  lg.imu.erase(lg.imu.begin() + 2000, lg.imu.begin() + 2100);
+  AlignerConfig c = rigid_config(lg, filter::Variant::kVAttWavelet);
+  AlignerConfig r = c;
+  r.denoised_motion_restored = true;
+  const RunResult plain = run(lg, c), restored = run(lg, r);
+  ASSERT_EQ(plain.est.size(), restored.est.size());
+  double worst = 0.0, worst_after_restart = 0.0;
+  for (std::size_t i = 0; i < plain.est.size(); ++i) {
+    const core::Mat3 d = plain.est[i].q_bn.toRotationMatrix() * restored.est[i].q_bn.toRotationMatrix().transpose();
+    const double t = core::ns_to_s(plain.est[i].stamp_ns);
+    double& w = t >= 10.5 && t < 11.5 ? worst_after_restart : worst;
+    w = std::max(w, core::dcm_to_rotvec(d).norm());
+    EXPECT_EQ(plain.est[i].zeta_stat_rad, restored.est[i].zeta_stat_rad) << i;
+  }
+  EXPECT_EQ(restored.est.back().imu_gaps, 1u);
+  EXPECT_GT(worst, 0.0);
+  EXPECT_LT(worst, arcmin(0.02));
+  EXPECT_LT(worst_after_restart, arcmin(0.1));
+}
+
 TEST(Aligner, CoarserPropagationStepGivesNearlyTheSameResult) {
   const test::RigidScene& s = scene30();
   AlignerConfig c = rigid_config(s, filter::Variant::kVAtt);
@@ -422,6 +449,14 @@ TEST(Aligner, BadConfigurationIsAnErrorNamingTheField) {
         c.filter.process.flex2_beta_per_s.setConstant(-1.0);
       },
       "process.flex2_beta_per_s");
+  expect_error([](AlignerConfig& c) { c.removed_motion_tau_s = 0.0; }, "removed_motion_tau_s");
+  expect_error(
+      [](AlignerConfig& c) {
+        c.match_noise_from_data = true;
+        c.vibration_is_sensor_output = true;
+        c.denoised_motion_restored = true;
+      },
+      "exclude each other");
 }
 
 TEST(Aligner, ConvergedBitHasHysteresis) {
