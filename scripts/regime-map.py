@@ -80,7 +80,7 @@ def declared_installation(band, amp, wing, path):
         f.write(text.replace(old, old + f"      vibration: {motion_modes(band, amp)}\n"))
 
 
-def scenario_text(kind, band, amp, wing, inst_path=None):
+def scenario_text(kind, band, amp, wing, inst_path=None, mins_att_noise_arcsec=0.0):
     inst, structure = WINGS[wing]
     b = BANDS[band]
     fa, da, sa = b["ang"]
@@ -105,6 +105,8 @@ def scenario_text(kind, band, amp, wing, inst_path=None):
             f"      gyro: {{bands: [{{lo_hz: {g[0]}, hi_hz: {g[1]}, rms_dps: [{rate_dps:.6g}, {rate_dps:.6g}, {rate_dps:.6g}]}}]}}",
             f"      accel: {{bands: [{{lo_hz: {a[0]}, hi_hz: {a[1]}, rms_mps2: [{acc_mps2:.6g}, {acc_mps2:.6g}, {acc_mps2:.6g}]}}]}}",
         ]
+    if mins_att_noise_arcsec > 0.0:
+        lines += ["mins:", f"  errors: {{attitude_noise_deg: {mins_att_noise_arcsec / 3600.0:.9g}}}"]
     return "\n".join(lines) + "\n"
 
 
@@ -142,6 +144,9 @@ def main():
     ap.add_argument("--bands", default="inside,above")
     ap.add_argument("--wings", default="flexing,rigid")
     ap.add_argument("--out", default="regime-map")
+    ap.add_argument("--mins-attitude-noise-arcsec", type=float, default=0.0,
+                    help="white noise on the simulated MINS attitude, 1 sigma per sample (default 0: a perfect MINS "
+                         "attitude; the installations' attitude match assumes 2 arcsec)")
     ap.add_argument("--extra", default="", help="extra arguments for tadds montecarlo (one string)")
     ap.add_argument("--declare", action="store_true",
                     help="the installation states each cell's motion modes (rigid wing, motion kind only): the "
@@ -171,7 +176,7 @@ def main():
             inst_path = os.path.join(d, "installation.yaml")
             declared_installation(b, m, w, inst_path)
         with open(sc, "w") as f:
-            f.write(scenario_text(k, b, m, w, inst_path))
+            f.write(scenario_text(k, b, m, w, inst_path, a.mins_attitude_noise_arcsec))
         run_as = ",".join(best_variant(k, w) + v[4:] if v.split("+")[0] == "best" else v for v in variants)
         cmd = [a.tadds, "--log-level", "warn", "montecarlo", "--scenario", sc, "--runs", str(a.runs), "--variants",
                run_as, "--no-plots", "--out", os.path.join(d, "mc")] + a.extra.split()
