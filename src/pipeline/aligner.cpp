@@ -193,11 +193,13 @@ struct Aligner::Impl {
   std::vector<core::ImuIncrement> den_out;
   NavBuffer nav;
   std::deque<core::ImuIncrement> pending;
-  // denoised_motion_restored: the raw samples in the denoiser (their denoised twins come out
-  // delay_samples() later, same stamps), δ_b after each denoised sample not yet processed, and δ_b
-  std::deque<core::ImuIncrement> raw_in_denoiser;
+  // denoised_motion_restored: the raw increments in the denoiser (their denoised twins come out
+  // delay_samples() later, same stamps), δ_b after each denoised sample not yet processed, δ_b,
+  // and its high-pass per sample exp(−1/(fs τ)) (the denoiser holds dt to 1/fs)
+  std::deque<std::pair<TimeNs, Vec3>> raw_in_denoiser;
   std::deque<std::pair<TimeNs, Vec3>> removed_angle;
   Vec3 removed_b_rad = Vec3::Zero();
+  double removed_decay = 1.0;
   EstimateFn on_estimate;
   LogFn on_log;
   InnovationFn on_innovation;
@@ -263,6 +265,7 @@ struct Aligner::Impl {
       vib.emplace(vc);
       declared_vel_var_b = cfg.q_ab_nominal.toRotationMatrix().cwiseAbs2() * cfg.declared_vel_vibration_var_a_mps2;
     }
+    removed_decay = std::exp(-1.0 / (hz * cfg.removed_motion_tau_s));
     if (denoise_on.value_or(true) && !den) {
       denoise::StreamingConfig sc = cfg.denoiser ? *cfg.denoiser : denoise::StreamingConfig::for_rate(hz);
       den.emplace(sc);
@@ -459,23 +462,23 @@ struct Aligner::Impl {
           "sensor " + std::to_string(cfg.sensor_id) + ": denoiser refused " + describe(s) + ": " + e.what());
       return;
     }
-    if (cfg.denoised_motion_restored) raw_in_denoiser.push_back(s);
+    if (cfg.denoised_motion_restored) raw_in_denoiser.emplace_back(s.stamp_ns, s.dtheta_b_rad);
     take_denoised();
   }
 
   /// den_out to pending; with denoised_motion_restored, δ_b ← a δ_b + (dθ_raw − dθ_denoised),
-  /// a = exp(−dt/τ): the removed band (above the cascade's edges, ~10 Hz and up) passes, what the
-  /// cascade's passband ripple leaves at low frequency does not accumulate.
+  /// a = exp(−dt/τ): the removed band (above the cascade's edges, ~10 Hz and up) passes, the noise
+  /// its thresholds take below them does not accumulate.
   void take_denoised() {
     if (cfg.denoised_motion_restored) {
       for (const core::ImuIncrement& d : den_out) {
-        while (!raw_in_denoiser.empty() && raw_in_denoiser.front().stamp_ns < d.stamp_ns) raw_in_denoiser.pop_front();
+        while (!raw_in_denoiser.empty() && raw_in_denoiser.front().first < d.stamp_ns) raw_in_denoiser.pop_front();
         Vec3 r = Vec3::Zero();
-        if (!raw_in_denoiser.empty() && raw_in_denoiser.front().stamp_ns == d.stamp_ns) {
-          r = raw_in_denoiser.front().dtheta_b_rad - d.dtheta_b_rad;
+        if (!raw_in_denoiser.empty() && raw_in_denoiser.front().first == d.stamp_ns) {
+          r = raw_in_denoiser.front().second - d.dtheta_b_rad;
           raw_in_denoiser.pop_front();
         }
-        removed_b_rad = std::exp(-d.dt_s / cfg.removed_motion_tau_s) * removed_b_rad + r;
+        removed_b_rad = removed_decay * removed_b_rad + r;
         removed_angle.emplace_back(d.stamp_ns, removed_b_rad);
       }
     }
