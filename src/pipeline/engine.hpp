@@ -389,6 +389,7 @@ class Engine final : public EngineBase {
     am.C_bn_simu = nav_.q_bn.toRotationMatrix();
     am.C_ab_nominal = C_ab_nom_;
     am.C_an = m.q_an.toRotationMatrix();
+    am.flex_is_output_rotation = sensor_output();
     return am;
   }
 

@@ -235,3 +235,37 @@ TEST(AttitudeMatch, SignMatchesIMinusZCross) {
   EXPECT_LT((m.z() - phi).norm(), 1e-15);
   EXPECT_LT((m.z_obs() - (Mat3::Identity() - skew(phi))).norm(), 1e-6);
 }
+
+TEST(AttitudeMatch, AnOutputRotationComposesNextToPhiAndHIsItsJacobian) {
+  // A resonance of the SIMU's outputs is a rotation of the computed attitude, which the true one
+  // does not follow: C̃_bn = exp(−[φ×]) C_bn exp(−[ζ_f×]), the mounting C̃_ab = exp(−[ζ_s×]) C_ab.
+  // With flex_is_output_rotation, z from that data equals h of the true state exactly; the sum
+  // ζ_s + ζ_f misses it by about ½ |ζ_f × ζ_s|.
+  std::mt19937_64 rng(34);
+  for (double err_deg : {0.01, 1.0, 3.0}) {
+    for (int i = 0; i < 30; ++i) {
+      const Scene s = random_scene(rng, err_deg);
+      AttitudeMatch m;
+      m.C_bn_simu = rotvec_to_dcm(-s.phi) * s.C_bn * rotvec_to_dcm(-s.zeta_f);
+      m.C_ab_nominal = rotvec_to_dcm(-s.zeta_s) * s.C_ab;
+      m.C_an = s.C_an;
+      m.flex_is_output_rotation = true;
+      const StateVec<LayoutVAtt30> x = true_state<LayoutVAtt30>(s);
+      EXPECT_LT((m.z() - m.h<LayoutVAtt30>(x)).norm(), 1e-12) << err_deg;
+      const auto hn =
+          numerical_jacobian<LayoutVAtt30>([&](const StateVec<LayoutVAtt30>& xx) { return m.h<LayoutVAtt30>(xx); }, x);
+      EXPECT_LT((m.H<LayoutVAtt30>(x) - hn).norm(), 1e-8) << err_deg;
+      AttitudeMatch sum = m;
+      sum.flex_is_output_rotation = false;
+      const double miss = (m.z() - sum.h<LayoutVAtt30>(x)).norm(), bch = 0.5 * s.zeta_f.cross(s.zeta_s).norm();
+      if (err_deg >= 1.0) {
+        EXPECT_GT(miss, 0.5 * bch) << err_deg;
+        EXPECT_LT(miss, 2.0 * bch + 1e-3 * bch) << err_deg;
+      }
+      // the interval mean of such samples, likewise
+      AttitudeMatchMean mean;
+      mean.add(m, 0.0);
+      EXPECT_LT((mean.z() - mean.h<LayoutVAtt30>(x)).norm(), 1e-12) << err_deg;
+    }
+  }
+}

@@ -72,6 +72,13 @@ struct AttitudeMatch {
   core::Mat3 C_ab_nominal = core::Mat3::Identity();  ///< C̃_ab: nominal (assumed) mounting
   core::Mat3 C_an = core::Mat3::Identity();          ///< MINS attitude a -> n, same time tag
   core::Mat3 R = core::Mat3::Identity();             ///< measurement noise covariance [rad²]
+  /// The ζ_flex block is a rotation of the computed attitude, not of the mounting: a resonance of
+  /// the SIMU's outputs that the true attitude does not follow, C̃_bn = exp(−[φ×]) C_bn exp(−[ζ_f×]).
+  /// It then composes next to φ instead of adding to ζ_stat,
+  ///   h = log(exp(φ) exp(C̃_bn ζ_f) exp(C̃_bn ζ_s)),
+  /// which differs from the sum's h by ½ C̃_bn(ζ_f × ζ_s): with a 1° boresight, a 4′ output
+  /// resonance leaks 0.03′ into the cross axes, where no state can explain it.
+  bool flex_is_output_rotation = false;
 
   /// Eq. 10.
   core::Mat3 z_obs() const { return C_bn_simu * C_ab_nominal * C_an.transpose(); }
@@ -93,6 +100,13 @@ struct AttitudeMatch {
 
   template <class L>
   core::Vec3 h(const StateVec<L>& x) const {
+    if constexpr (kHasFlex<L>) {
+      if (flex_is_output_rotation) {
+        const core::Vec3 u_f = C_bn_simu * x.template segment<3>(L::kZetaFlex);
+        const core::Vec3 u_s = C_bn_simu * x.template segment<3>(L::kZetaStat);
+        return so3::log(so3::exp(x.template segment<3>(L::kPhi)) * so3::exp(u_f) * so3::exp(u_s));
+      }
+    }
     const core::Vec3 u = C_bn_simu * zeta<L>(x);
     return so3::log(so3::exp(x.template segment<3>(L::kPhi)) * so3::exp(u));
   }
@@ -100,6 +114,21 @@ struct AttitudeMatch {
   template <class L>
   MeasJac<L, 3> H(const StateVec<L>& x) const {
     const core::Vec3 phi = x.template segment<3>(L::kPhi);
+    if constexpr (kHasFlex<L>) {
+      if (flex_is_output_rotation) {
+        // exp(u + δ) = exp(u) exp(J_r(u) δ), and exp(w) exp(u_s) = exp(u_s) exp(exp(u_s)ᵀ w)
+        const core::Vec3 u_f = C_bn_simu * x.template segment<3>(L::kZetaFlex);
+        const core::Vec3 u_s = C_bn_simu * x.template segment<3>(L::kZetaStat);
+        const core::Mat3 E_s = so3::exp(u_s);
+        const core::Vec3 hx = so3::log(so3::exp(phi) * so3::exp(u_f) * E_s);
+        const core::Mat3 Jr_inv = so3::right_jacobian_inv(hx);
+        MeasJac<L, 3> j = MeasJac<L, 3>::Zero();
+        j.template block<3, 3>(0, L::kPhi) = so3::left_jacobian_inv(hx) * so3::left_jacobian(phi);
+        j.template block<3, 3>(0, L::kZetaStat) = Jr_inv * so3::right_jacobian(u_s) * C_bn_simu;
+        j.template block<3, 3>(0, L::kZetaFlex) = Jr_inv * E_s.transpose() * so3::right_jacobian(u_f) * C_bn_simu;
+        return j;
+      }
+    }
     const core::Vec3 u = C_bn_simu * zeta<L>(x);
     const core::Vec3 hx = so3::log(so3::exp(phi) * so3::exp(u));
     MeasJac<L, 3> j = MeasJac<L, 3>::Zero();
