@@ -259,6 +259,7 @@ struct Aligner::Impl {
       VibrationMeter::Config vc;
       vc.fs_hz = hz;
       vc.estimate_mode = cfg.vibration_mode_from_data;
+      vc.estimate_rectification = cfg.vibration_is_sensor_output;
       if (cfg.att_match_mean && cfg.att_update_hz > 0.0)
         vc.angle_mean_samples =
             std::clamp(static_cast<int>(std::lround(hz / cfg.att_update_hz)), 1, VibrationMeter::kMaxMean);
@@ -592,6 +593,8 @@ struct Aligner::Impl {
             for (int ax = 0; ax < 3; ++ax)
               if (mode_in_states[static_cast<std::size_t>(ax)]) d[ax] = 0.0;
             engine->output_disturbance_var_b_rad2 = d;
+            // and what its integration rectifies into a random walk of attitude and velocity
+            engine->set_extra_process_noise(vib->coning_psd_rad2ps(), vib->sculling_psd_m2ps3());
           }
           const Vec3 vel = (vib->vel_var_mps2() - declared_vel_var_b).cwiseMax(0.0);
           engine->set_extra_match_noise(att_r, vel);

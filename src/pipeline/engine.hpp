@@ -83,6 +83,10 @@ class EngineBase {
   /// Extra variance of the attitude match (SIMU axes, rad²) and of the velocity match (SIMU axes,
   /// m²/s²) on top of the configured R (Aligner: VibrationMeter).
   virtual void set_extra_match_noise(const Vec3& att_var_b_rad2, const Vec3& vel_var_b_mps2) = 0;
+  /// Rate noise densities on top of the configured gyro and accelerometer white noise, SIMU axes
+  /// [rad²/s, m²/s³] (Aligner: the random walk the integration makes of a disturbance of the
+  /// outputs, VibrationMeter::coning_psd_rad2ps).
+  virtual void set_extra_process_noise(const Vec3& gyro_b_rad2ps, const Vec3& accel_b_m2ps3) = 0;
   /// An independent part of φ(0) and δV(0) found after the start (SIMU axes at t0, rad² and m²/s²:
   /// the vibration at t0 beyond the installation's, once measured), added as if it had been in
   /// P0: Φ(t, t0) ΔP0 Φ(t, t0)ᵀ. Exact only before the first measurement update; false (nothing
@@ -142,6 +146,11 @@ class Engine final : public EngineBase {
     R_att_b_ = R_att_b_cfg_ + Mat3(att_var_b_rad2.asDiagonal());
     // v_a = C_ba v_b, C_ba = C_abᵀ
     R_v_a_ = R_v_a_cfg_ + C_ab_nom_.transpose() * vel_var_b_mps2.asDiagonal() * C_ab_nom_;
+  }
+
+  void set_extra_process_noise(const Vec3& gyro_b_rad2ps, const Vec3& accel_b_m2ps3) override {
+    process_.gyro_radps_rthz = (cfg_.filter.process.gyro_radps_rthz.cwiseAbs2() + gyro_b_rad2ps).cwiseSqrt();
+    process_.accel_mps2_rthz = (cfg_.filter.process.accel_mps2_rthz.cwiseAbs2() + accel_b_m2ps3).cwiseSqrt();
   }
 
   void set_vibration_modes(const std::array<VibrationMode, 3>& modes, const std::array<bool, 3>& restart) override {

@@ -13,18 +13,21 @@ namespace tadds::pipeline {
 VibrationMeter::VibrationMeter(const Config& c) : cfg_(c) {
   if (!(c.fs_hz > 0.0) || !(c.corner_hz > 0.0 && c.corner_hz < 0.5 * c.fs_hz) || !(c.memory_s > 0.0) ||
       !(c.settle_s >= 0.0) || !(c.mode_memory_s > 0.0) || !(c.min_mean_s > 0.0) || c.angle_mean_samples < 1 ||
-      c.angle_mean_samples > kMaxMean)
+      c.angle_mean_samples > kMaxMean || !(c.rectification_tau_s > 0.0))
     throw Error(
         "vibration meter: need fs_hz > 0, 0 < corner_hz < fs/2, memory_s > 0, settle_s >= 0, mode_memory_s > 0, "
         "min_mean_s > 0, 1 <= angle_mean_samples <= " +
-        std::to_string(kMaxMean) + " (got " + std::to_string(c.fs_hz) + ", " + std::to_string(c.corner_hz) + ", " +
-        std::to_string(c.memory_s) + ", " + std::to_string(c.settle_s) + ", " + std::to_string(c.mode_memory_s) + ", " +
-        std::to_string(c.min_mean_s) + ", " + std::to_string(c.angle_mean_samples) + ")");
+        std::to_string(kMaxMean) + ", rectification_tau_s > 0 (got " + std::to_string(c.fs_hz) + ", " +
+        std::to_string(c.corner_hz) + ", " + std::to_string(c.memory_s) + ", " + std::to_string(c.settle_s) + ", " +
+        std::to_string(c.mode_memory_s) + ", " + std::to_string(c.min_mean_s) + ", " +
+        std::to_string(c.angle_mean_samples) + ", " + std::to_string(c.rectification_tau_s) + ")");
   dt_ = 1.0 / c.fs_hz;
   const double k = std::tan(units::kPi * c.corner_hz / c.fs_hz);
   n0_ = 1.0 / (1.0 + std::sqrt(2.0) * k + k * k);
   a1_ = 2.0 * (k * k - 1.0) * n0_;
   a2_ = (1.0 - std::sqrt(2.0) * k + k * k) * n0_;
+  rect_a_ = std::exp(-dt_ / c.rectification_tau_s);
+  rect_scale_ = (1.0 + rect_a_) / ((1.0 - rect_a_) * dt_);
   if (c.estimate_mode) n_lags_ = std::min(kMaxLag, static_cast<int>(std::ceil(c.fs_hz / c.corner_hz)) + 2);
 }
 
@@ -55,9 +58,10 @@ void VibrationMeter::push(const core::ImuIncrement& s) {
   // the mean of the samples since settling until the memory is full, then exponential
   const double alpha = settled ? std::max(1.0 / static_cast<double>(n_mean_), dt_ / cfg_.memory_s) : 0.0;
   const int n = cfg_.angle_mean_samples;
+  core::Vec3 angle, vel;
   for (int a = 0; a < 3; ++a) {
-    const double ya = step(ch_[a], s.dtheta_b_rad[a]);
-    const double yv = step(ch_[3 + a], s.dv_b_mps[a]);
+    const double ya = angle[a] = step(ch_[a], s.dtheta_b_rad[a]);
+    const double yv = vel[a] = step(ch_[3 + a], s.dv_b_mps[a]);
     if (n > 1) {  // the mean of the last n high-passed angles (a running sum, re-summed each lap)
       Mean& m = mean_[a];
       m.sum += ya - m.ring[m.at];
@@ -87,6 +91,21 @@ void VibrationMeter::push(const core::ImuIncrement& s) {
     var_vel_[a] += alpha * (yv * yv - var_vel_[a]);
   }
   if (n_lags_ > 0 && n_mean_ > static_cast<std::uint64_t>(n_lags_)) ++n_acov_;
+  if (cfg_.estimate_rectification && settled) {
+    if (n_mean_ > 1) {  // products of two settled samples
+      const core::Vec3 coning = 0.5 * prev_angle_.cross(angle);
+      const core::Vec3 sculling = 0.5 * (prev_angle_ + angle).cross(vel - prev_vel_);
+      lp_coning_ = rect_a_ * lp_coning_ + (1.0 - rect_a_) * coning;
+      lp_sculling_ = rect_a_ * lp_sculling_ + (1.0 - rect_a_) * sculling;
+      if (static_cast<double>(n_mean_) * dt_ > 3.0 * cfg_.rectification_tau_s) {  // the low-pass's start-up
+        const double gamma = std::max(1.0 / static_cast<double>(++n_rect_), dt_ / cfg_.mode_memory_s);
+        var_coning_ += gamma * (lp_coning_.cwiseAbs2() - var_coning_);
+        var_sculling_ += gamma * (lp_sculling_.cwiseAbs2() - var_sculling_);
+      }
+    }
+    prev_angle_ = angle;
+    prev_vel_ = vel;
+  }
 }
 
 std::array<VibrationMeter::Mode, 3> VibrationMeter::angular_modes() const {
@@ -126,7 +145,13 @@ void VibrationMeter::reset() {
   var_angle_.setZero();
   var_angle_mean_.setZero();
   var_vel_.setZero();
-  n_ = n_mean_ = 0;
+  prev_angle_.setZero();
+  prev_vel_.setZero();
+  lp_coning_.setZero();
+  lp_sculling_.setZero();
+  var_coning_.setZero();
+  var_sculling_.setZero();
+  n_ = n_mean_ = n_rect_ = 0;
 }
 
 }  // namespace tadds::pipeline

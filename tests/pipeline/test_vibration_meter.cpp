@@ -12,6 +12,7 @@
 
 #include "tadds/core/error.hpp"
 #include "tadds/core/markov.hpp"
+#include "tadds/core/rotations.hpp"
 #include "tadds/core/units.hpp"
 #include "tadds/pipeline/vibration_meter.hpp"
 
@@ -301,4 +302,72 @@ TEST(VibrationMeter, NoModeInAFlexureOrWithoutEstimateMode) {
   // and without estimate_mode, nothing is read
   const VibrationMeter plain = run({units::arcmin(0.5), 8.0, 0.0, 0.0, 0.0}, 5.0);
   for (const auto& m : plain.angular_modes()) EXPECT_FALSE(m.valid);
+}
+
+TEST(VibrationMeter, TheRandomWalkTheIntegrationMakesOfAnOutputDisturbanceIsReadAtItsLevel) {
+  // Independent 8 Hz resonances on the x and y gyros (4′) and on the y accelerometer's velocity
+  // (5 cm/s), as disturbances of the outputs: integrating their increments as rotations drifts
+  // the attitude about z (coning) and the velocity along z (sculling) by a zero-mean random walk.
+  // Its level, measured here as Var(drift over 5 s)/5 s on the exact product of the increments'
+  // rotations and the rotated velocity increments, is what the meter reads off the data.
+  const core::GaussMarkov gm = core::GaussMarkov::resonant2(8.0, 0.1, 1.0);
+  const core::GaussMarkov::Discrete d = gm.discretize(1.0 / kFs);
+  std::mt19937_64 rng(41);
+  std::normal_distribution<double> n01;
+  const double sigma[3] = {units::arcmin(4.0), units::arcmin(4.0), 0.05};  // θx, θy [rad], vy [m/s]
+  std::vector<Eigen::VectorXd> st;
+  for (int c = 0; c < 3; ++c) {
+    Eigen::VectorXd z(gm.order());
+    for (int i = 0; i < z.size(); ++i) z(i) = n01(rng);
+    st.push_back(gm.stationary_sqrt() * z);
+  }
+  VibrationMeter::Config cfg;
+  cfg.estimate_rectification = true;
+  cfg.mode_memory_s = 1e4;  // the mean over the whole run
+  VibrationMeter m(cfg);
+  core::Mat3 E = core::Mat3::Identity();  // the integrated rotation
+  Vec3 theta = Vec3::Zero(), v_rot = Vec3::Zero(), v_sum = Vec3::Zero();
+  constexpr double kSeg = 5.0, kSeconds = 600.0;
+  const int per_seg = static_cast<int>(kSeg * kFs);
+  Vec3 cone_start = Vec3::Zero(), scull_start = Vec3::Zero(), cone_var = Vec3::Zero(), scull_var = Vec3::Zero();
+  int segments = 0;
+  for (int k = 1; k <= static_cast<int>(kSeconds * kFs); ++k) {
+    double inc[3];
+    for (int c = 0; c < 3; ++c) {
+      Eigen::VectorXd z(gm.order());
+      for (int i = 0; i < z.size(); ++i) z(i) = n01(rng);
+      const Eigen::VectorXd next = d.phi * st[static_cast<std::size_t>(c)] + d.l * z;
+      inc[c] = sigma[c] * (next(0) - st[static_cast<std::size_t>(c)](0));
+      st[static_cast<std::size_t>(c)] = next;
+    }
+    core::ImuIncrement s;
+    s.dt_s = 1.0 / kFs;
+    s.dtheta_b_rad = Vec3(inc[0], inc[1], 0.0);
+    s.dv_b_mps = Vec3(0.0, inc[2], 0.0);
+    m.push(s);
+    // the strapdown velocity update, first order in the increment's rotation, then the attitude
+    v_rot += E * (s.dv_b_mps + 0.5 * s.dtheta_b_rad.cross(s.dv_b_mps));
+    E = E * core::rotvec_to_dcm(s.dtheta_b_rad);
+    theta += s.dtheta_b_rad;
+    v_sum += s.dv_b_mps;
+    if (k % per_seg == 0) {
+      const Vec3 cone = core::dcm_to_rotvec(E) - theta, scull = v_rot - v_sum;
+      if (k / per_seg > 1) {  // the first segment holds the meter's start-up
+        cone_var += (cone - cone_start).cwiseAbs2();
+        scull_var += (scull - scull_start).cwiseAbs2();
+        ++segments;
+      }
+      cone_start = cone;
+      scull_start = scull;
+    }
+  }
+  const double cone_q = cone_var.z() / segments / kSeg, scull_q = scull_var.z() / segments / kSeg;
+  const Vec3 cone_read = m.coning_psd_rad2ps(), scull_read = m.sculling_psd_m2ps3();
+  std::printf("coning q_z: integrated %.3g, read %.3g rad²/s; sculling q_z: integrated %.3g, read %.3g m²/s³\n", cone_q,
+              cone_read.z(), scull_q, scull_read.z());
+  // 118 segments: the integrated level is known to ±13 % (1σ). Over seeds 41..45 the coning
+  // read 0.96–1.05 of it, the sculling 0.79–1.05 (the low-pass's 1 s sees a little less of the
+  // products' power than a 5 s segment does)
+  EXPECT_NEAR(cone_read.z() / cone_q, 1.0, 0.3);
+  EXPECT_NEAR(scull_read.z() / scull_q, 1.0, 0.3);
 }

@@ -284,10 +284,29 @@ TEST(VibrationStates, AResonanceOfTheOutputsIsTrackedAsPartOfTheAttitudeError) {
   EXPECT_LT(stats_at(cell.r, 1, Quantity::kPhi, end).rms.norm(), 0.5 * white_phi.rms.norm());
 }
 
+TEST(VibrationAtTheOutputs, AFlatBandOnARigidMountStaysConsistentAtTwentyTimes) {
+  // Band noise 6.4–9.6 Hz on all three gyros at 20× (4′ of angle each) and 3.2–4.8 Hz on the
+  // accelerometers, with a 1° boresight: the tracked oscillation composes with the boresight next
+  // to φ (AttitudeMatch::flex_is_output_rotation), and the random walk the integration makes of
+  // it (coning, VibrationMeter::coning_psd_rad2ps) joins the gyro noise. Without either, the same
+  // cell read RMS/σ 1.5–1.9 at 90 s on every axis of ζ_stat and φ.
+  const Cell cell = run_cell(sensor_cell(false, 20.0),
+                             {"vatt30+match_noise=measured+vibration_states=measured+vibration_source=sensor"}, 30);
+  const std::size_t end = cell.r.runs[0][0].t_s.size() - 1;
+  for (Quantity q : {Quantity::kZetaStat, Quantity::kPhi}) {
+    const AxisStats st = stats_at(cell.r, 0, q, end);
+    for (int a = 0; a < 3; ++a) {  // 30 runs: an RMS within about ±13 % (1σ)
+      EXPECT_GT(st.rms[a] / st.sigma[a], 0.7) << static_cast<int>(q) << " axis " << a;
+      EXPECT_LT(st.rms[a] / st.sigma[a], 1.4) << static_cast<int>(q) << " axis " << a;
+    }
+  }
+}
+
 TEST(VibrationStates, AnUntrackedDisturbanceOfTheOutputsIsCountedInTheAttitudeSigma) {
   // The flexing wing (its ζ_flex block is the flexure), the same 5× band noise: stated as a
   // disturbance of the outputs, the meter's measured excess joins φ's σ (white R: RMS/σ 1.75–2.35
-  // at 90 s); the estimates themselves are unchanged.
+  // at 90 s), and what the integration rectifies of it joins the gyro's noise, which moves the
+  // estimates a little.
   const Cell cell = run_cell(sensor_cell(true, 5.0, true),
                              {"vatt30+match_noise=measured+att_match=mean",
                               "vatt30+match_noise=measured+att_match=mean+vibration_source=sensor"},
@@ -299,7 +318,7 @@ TEST(VibrationStates, AnUntrackedDisturbanceOfTheOutputsIsCountedInTheAttitudeSi
     EXPECT_GT(white.rms[a] / white.sigma[a], 1.4) << "axis " << a;
     EXPECT_GT(sensor.rms[a] / sensor.sigma[a], 0.7) << "axis " << a;
     EXPECT_LT(sensor.rms[a] / sensor.sigma[a], 1.4) << "axis " << a;
-    EXPECT_DOUBLE_EQ(sensor.rms[a], white.rms[a]) << "axis " << a;
+    EXPECT_LT(sensor.rms[a], 1.1 * white.rms[a]) << "axis " << a;
   }
 }
 

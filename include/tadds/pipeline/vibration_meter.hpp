@@ -29,6 +29,18 @@
 // (where the high-pass's own ringing, ~1.4 f_c, looks like a mode: a flexure's reads 2.7–2.9 Hz),
 // or with fewer than 4 samples a period, gives no mode on that axis. With estimate_mode, ready()
 // also waits for K lags of the mean.
+//
+// With estimate_rectification, it also measures what the strapdown integration makes of that
+// content when it is a disturbance of the outputs rather than motion: integrating increments
+// δθ_k that do not commute adds ½ Σ θ_{k−1} × δθ_k to the attitude (coning; θ the high-passed
+// angle, δθ its increment), and rotating the velocity increments adds ½ Σ (θ_{k−1} + θ_k) × δv_k
+// (sculling). For two independent resonances these are zero-mean but have power at zero
+// frequency, so they are an angle (velocity) random walk that the true attitude does not have;
+// for real motion the same products are real rotation. The level of each, as a rate noise
+// density q [rad²/s, m²/s³] (q = lim Var(Σ_N c)/(N Δt)), is read through a first-order low-pass
+// y = a y + (1 − a) c, a = e^{−Δt/τ}, τ = rectification_tau_s well above the products'
+// correlation time: q = Var(y) (1 + a)/((1 − a) Δt), Var(y) an exponential mean with
+// mode_memory_s.
 
 #include <array>
 #include <cstdint>
@@ -52,6 +64,8 @@ class VibrationMeter {
     /// Memory of that autocovariance's exponential mean: longer than memory_s, as a structure's
     /// modes change more slowly than the vibration's level (with 5 s, ξ read ±50 %).
     double mode_memory_s = 30.0;
+    bool estimate_rectification = false;  ///< coning_psd() and sculling_psd()
+    double rectification_tau_s = 1.0;     ///< of the low-pass that reads their level
   };
   static constexpr int kMaxMean = 256;
   static constexpr int kMaxLag = 256;
@@ -76,6 +90,11 @@ class VibrationMeter {
   const core::Vec3& vel_var_mps2() const { return var_vel_; }
   /// Per SIMU axis (needs estimate_mode; all invalid before K lags of settled data).
   std::array<Mode, 3> angular_modes() const;
+  /// The angle random walk the integration makes of the content above f_c, were it a disturbance
+  /// of the outputs, per SIMU axis [rad²/s] (header comment; needs estimate_rectification).
+  core::Vec3 coning_psd_rad2ps() const { return rect_scale_ * var_coning_; }
+  /// The velocity random walk, likewise [m²/s³].
+  core::Vec3 sculling_psd_m2ps3() const { return rect_scale_ * var_sculling_; }
 
  private:
   struct Section {
@@ -108,6 +127,12 @@ class VibrationMeter {
   double dt_ = 0.0, n0_ = 0.0, a1_ = 0.0, a2_ = 0.0;
   Channel ch_[6];
   core::Vec3 var_angle_ = core::Vec3::Zero(), var_vel_ = core::Vec3::Zero(), var_angle_mean_ = core::Vec3::Zero();
+  // rectification: the last high-passed angle and velocity, the low-passed products, their variance
+  core::Vec3 prev_angle_ = core::Vec3::Zero(), prev_vel_ = core::Vec3::Zero();
+  core::Vec3 lp_coning_ = core::Vec3::Zero(), lp_sculling_ = core::Vec3::Zero();
+  core::Vec3 var_coning_ = core::Vec3::Zero(), var_sculling_ = core::Vec3::Zero();
+  double rect_a_ = 0.0, rect_scale_ = 0.0;
+  std::uint64_t n_rect_ = 0;
   std::uint64_t n_ = 0, n_mean_ = 0;
 };
 
