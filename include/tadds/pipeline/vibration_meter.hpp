@@ -64,7 +64,7 @@ class VibrationMeter {
     /// Memory of that autocovariance's exponential mean: longer than memory_s, as a structure's
     /// modes change more slowly than the vibration's level (with 5 s, ξ read ±50 %).
     double mode_memory_s = 30.0;
-    bool estimate_rectification = false;  ///< coning_psd() and sculling_psd()
+    bool estimate_rectification = false;  ///< coning_psd_rad2ps() and sculling_psd_m2ps3()
     double rectification_tau_s = 1.0;     ///< of the low-pass that reads their level
   };
   static constexpr int kMaxMean = 256;
