@@ -173,15 +173,25 @@ TEST(SecureIntruders, UnsecuredParticipantsDiscoverNothingAndReadNothing) {
 }
 
 TEST(SecureIntruders, SelfSignedIdentityIsRejectedAndBadFilesRefusedAtStart) {
-  const auto r = secured_run_with("selfsigned", [](const SecuredRun& s) {
-    const std::string in = s.intruders.string();
-    return std::vector<Intruder>{
-        {"selfsigned", "simu --speed 8 --sensor-id 1 --security " + in +
-                           "/selfsigned --identity simu-1 --qos-participant tadds.participant.secure_udp "
-                           "--qos-imu-writer tadds.imu.reliable.writer"},
-        {"tampered", "simu --sensor-id 1 --security " + in + "/tampered --identity simu-1"},
-        {"expired", "simu --sensor-id 1 --security " + in + "/expired --identity simu-1"}};
-  });
+  const auto scenario = [] {
+    return secured_run_with("selfsigned", [](const SecuredRun& s) {
+      const std::string in = s.intruders.string();
+      return std::vector<Intruder>{
+          {"selfsigned", "simu --speed 8 --sensor-id 1 --security " + in +
+                             "/selfsigned --identity simu-1 --qos-participant tadds.participant.secure_udp "
+                             "--qos-imu-writer tadds.imu.reliable.writer"},
+          {"tampered", "simu --sensor-id 1 --security " + in + "/tampered --identity simu-1"},
+          {"expired", "simu --sensor-id 1 --security " + in + "/expired --identity simu-1"}};
+    });
+  };
+  auto r = scenario();
+  // If the genuine simu-1 and the aligner never authenticated each other, Fast DDS 2.9.1 left
+  // their handshake stalled (as in ASimuIdentityCannotPublishAnotherStationsSensor below) and no
+  // IMU sample reached the aligner: nothing of the intruders was tested. Then once more, saying so.
+  if (!has(r.align_log, "(CN=simu-1,O=tadds,C=ZZ) authenticated and authorized")) {
+    std::fprintf(stderr, "the simu-1 / align handshake stalled (Fast DDS 2.9.1): running the scenario again\n");
+    r = scenario();
+  }
   ASSERT_EQ(r.rc, 0) << r.out << r.align_log;
   expect_same_alignment(r.dir / "run" / "align_1.csv", offline_reference(r.dir));
   // (b) it ran, its peers did not accept it, it matched nothing, no sample of it was taken.
