@@ -199,6 +199,8 @@ struct Aligner::Impl {
   std::deque<std::pair<TimeNs, Vec3>> raw_in_denoiser;
   std::deque<std::pair<TimeNs, Vec3>> removed_angle;
   Vec3 removed_b_rad = Vec3::Zero();
+  Vec3 kept_slow_b_rad = Vec3::Zero();  // the denoised increments low-passed (removed_decay)
+  bool kept_slow_started = false;       // from a segment's first increment on
   double removed_decay = 1.0;
   EstimateFn on_estimate;
   LogFn on_log;
@@ -499,6 +501,7 @@ struct Aligner::Impl {
     take_denoised();
     raw_in_denoiser.clear();  // a new segment: the high-pass starts again
     removed_b_rad.setZero();
+    kept_slow_started = false;
   }
 
   void restart() {
@@ -523,13 +526,27 @@ struct Aligner::Impl {
     }
   }
 
-  void process_one(const core::ImuIncrement& s, const core::NavSample* m) {
+  void process_one(const core::ImuIncrement& sample, const core::NavSample* m) {
+    core::ImuIncrement s = sample;
     now_ns = s.stamp_ns;
     if (cfg.denoised_motion_restored) {
       while (!removed_angle.empty() && removed_angle.front().first < s.stamp_ns) removed_angle.pop_front();
       const bool have = !removed_angle.empty() && removed_angle.front().first == s.stamp_ns;
+      const Vec3 removed_prev = kept_slow_started ? engine->removed_motion_b_rad : Vec3::Zero();  // δ of a segment
       engine->removed_motion_b_rad = have ? removed_angle.front().second : Vec3::Zero();
-      if (have) removed_angle.pop_front();
+      if (have) {
+        removed_angle.pop_front();
+        // the reported attitude is C̃_bn exp([δ×]): the filter's frame must not pick up the coning
+        // between the kept and the removed motion (for a resonance of a few arcmin that straddles
+        // the cascade's edge, a random walk of the order of a tactical gyro's white noise). Only
+        // the kept increment's part above the high-pass cones: its slow part against δ would just
+        // turn the restore's own errors into the filter's frame.
+        const Vec3 r = engine->removed_motion_b_rad - removed_decay * removed_prev;
+        kept_slow_b_rad = kept_slow_started ? removed_decay * kept_slow_b_rad + (1.0 - removed_decay) * s.dtheta_b_rad
+                                            : s.dtheta_b_rad;
+        kept_slow_started = true;
+        s.dtheta_b_rad += core::split_coning(s.dtheta_b_rad - kept_slow_b_rad, removed_prev, r);
+      }
     }
     stale = m == nullptr;
     if (!engine->initialized) {
@@ -761,6 +778,7 @@ void Aligner::reset() {
   i.raw_in_denoiser.clear();
   i.removed_angle.clear();
   i.removed_b_rad.setZero();
+  i.kept_slow_started = false;
   i.nav.clear();
   i.have_last = false;
   i.engine->initialized = false;

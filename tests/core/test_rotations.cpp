@@ -127,3 +127,54 @@ TEST(Rotations, SmallAngleIdentities) {
     EXPECT_LT((sum - (phi + phi2 + 0.5 * phi.cross(phi2))).norm(), 10 * a * a * a + 1e-15);
   }
 }
+
+TEST(Rotations, TheKeptPartOfASplitStreamDoesNotConeAwayFromTheWhole) {
+  // 20 s at 200 Hz of a turning body with an 8 Hz vibration on all three axes (4′, the axes out of
+  // phase), split as a denoiser splits it: a kept part (the turn and most of the vibration) and a
+  // removed part (a phase-shifted fifth of the vibration and a 15 Hz residue). R integrates the
+  // whole increments, D the kept ones; R = D exp([ρ×]) should hold with ρ the removed angle.
+  const double dt = 0.005, w8 = 2.0 * tadds::units::kPi * 8.0, w15 = 2.0 * tadds::units::kPi * 15.0;
+  const double amp = tadds::units::arcmin(4.0);
+  const auto kept_angle = [&](double t) {
+    return Vec3(0.05 * t + 0.8 * amp * std::sin(w8 * t), 0.02 * std::sin(0.3 * t) + 0.8 * amp * std::sin(w8 * t + 2.1),
+                0.1 * t + 0.8 * amp * std::sin(w8 * t + 4.2));
+  };
+  const auto removed_angle = [&](double t) {
+    return Vec3(0.45 * amp * std::sin(w8 * t + 0.4) + 0.05 * amp * std::sin(w15 * t),
+                0.45 * amp * std::sin(w8 * t + 2.5) + 0.05 * amp * std::sin(w15 * t + 1.0),
+                0.45 * amp * std::sin(w8 * t + 4.6) + 0.05 * amp * std::sin(w15 * t + 2.0));
+  };
+  const auto vibration = [&](double t) -> Vec3 {  // the kept angle's oscillating part
+    return 0.8 * amp * Vec3(std::sin(w8 * t), std::sin(w8 * t + 2.1), std::sin(w8 * t + 4.2));
+  };
+  Quat r_whole = Quat::Identity();
+  Vec3 rho = removed_angle(0.0);  // the split starts with the removed part's angle
+  Quat d_plain(rotvec_to_dcm(-rho)), d_full = d_plain, d_osc = d_plain;
+  double err_plain = 0.0, err_full = 0.0, err_osc = 0.0;
+  const auto err = [&](const Quat& d) {
+    return dcm_to_rotvec((d.toRotationMatrix() * rotvec_to_dcm(rho)).transpose() * r_whole.toRotationMatrix()).norm();
+  };
+  for (int k = 1; k <= 4000; ++k) {
+    const double t0 = (k - 1) * dt, t1 = k * dt;
+    const Vec3 a = kept_angle(t1) - kept_angle(t0), r = removed_angle(t1) - removed_angle(t0);
+    const Vec3 a_osc = vibration(t1) - vibration(t0);
+    r_whole = (r_whole * rotvec_to_quat(a + r)).normalized();
+    d_plain = (d_plain * rotvec_to_quat(a)).normalized();
+    d_full = (d_full * rotvec_to_quat(a + split_coning(a, rho, r))).normalized();
+    d_osc = (d_osc * rotvec_to_quat(a + split_coning(a_osc, rho, r))).normalized();
+    rho += r;
+    err_plain = std::max(err_plain, err(d_plain));
+    err_full = std::max(err_full, err(d_full));
+    err_osc = std::max(err_osc, err(d_osc));
+  }
+  std::printf(
+      "largest |log((D exp(rho))^T R)| over 20 s: plain %.3g rad, with the coning %.3g rad (of the kept "
+      "oscillation only %.3g rad)\n",
+      err_plain, err_full, err_osc);
+  // the parts' coning: the axes' phases make the vibration a coning motion, so here it is a drift
+  // (arcminutes in 20 s); for independent axes it is a random walk
+  EXPECT_GT(err_plain, tadds::units::arcmin(1.0));
+  EXPECT_LT(err_full, 0.002 * err_plain);
+  // without the turn's part the error is the first-order wobble of the turn against ρ: bounded
+  EXPECT_LT(err_osc, 0.05 * err_plain);
+}

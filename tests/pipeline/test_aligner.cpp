@@ -386,9 +386,11 @@ TEST(Aligner, DenoisedSamplesKeepTheirTimeStamps) {
 TEST(Aligner, TheMotionGivenBackStartsAgainWithEachSegment) {
   // denoised_motion_restored across a restart (a 0.5 s gap at 10 s): each segment's removed angle
   // starts from zero. Without vibration it is the sensor noise the cascade removed, plus its
-  // transient at a segment's start (the boundary extension, decaying with the 0.5 s high-pass):
-  // the attitude moves by at most 0.02′ (0.1′ in the second after a restart), the filter's own
-  // states not at all.
+  // transient at a segment's start (the boundary extension, decaying with the 0.5 s high-pass).
+  // The filter runs on the denoised increments plus their coning with that angle
+  // (core::split_coning), which a freshly started filter (ζ_stat σ 30′ and more) spreads along its
+  // unobservable φ − ζ direction. So: 3 s after each start, the attitude moves by at most 0.02′
+  // and ζ_stat by under 0.005′; before, both by a small part of their σ (2.3 % and 1.3 %).
   test::RigidScene lg = scene30();
   lg.imu.erase(lg.imu.begin() + 2000, lg.imu.begin() + 2100);
   AlignerConfig c = rigid_config(lg, filter::Variant::kVAttWavelet);
@@ -396,18 +398,30 @@ TEST(Aligner, TheMotionGivenBackStartsAgainWithEachSegment) {
   r.denoised_motion_restored = true;
   const RunResult plain = run(lg, c), restored = run(lg, r);
   ASSERT_EQ(plain.est.size(), restored.est.size());
-  double worst = 0.0, worst_after_restart = 0.0;
+  double att = 0.0, zeta_stat = 0.0, att_rel = 0.0, zeta_stat_rel = 0.0;
   for (std::size_t i = 0; i < plain.est.size(); ++i) {
-    const core::Mat3 d = plain.est[i].q_bn.toRotationMatrix() * restored.est[i].q_bn.toRotationMatrix().transpose();
-    const double t = core::ns_to_s(plain.est[i].stamp_ns);
-    double& w = t >= 10.5 && t < 11.5 ? worst_after_restart : worst;
-    w = std::max(w, core::dcm_to_rotvec(d).norm());
-    EXPECT_EQ(plain.est[i].zeta_stat_rad, restored.est[i].zeta_stat_rad) << i;
+    const AlignmentEstimate &p = plain.est[i], &q = restored.est[i];
+    const double d = core::dcm_to_rotvec(p.q_bn.toRotationMatrix() * q.q_bn.toRotationMatrix().transpose()).norm();
+    const double dz = (p.zeta_stat_rad - q.zeta_stat_rad).norm();
+    const double t = core::ns_to_s(p.stamp_ns);
+    if (t >= 3.0 && (t < 10.5 || t >= 13.5)) {
+      att = std::max(att, d);
+      zeta_stat = std::max(zeta_stat, dz);
+    } else {
+      att_rel = std::max(att_rel, d / p.phi_sigma_rad.norm());
+      zeta_stat_rel = std::max(zeta_stat_rel, dz / p.zeta_stat_sigma_rad.norm());
+    }
   }
+  std::printf(
+      "largest change 3 s after each start: attitude %.4f', zeta_stat %.4f'; before: %.4f and %.4f of their "
+      "sigma\n",
+      att / arcmin(1.0), zeta_stat / arcmin(1.0), att_rel, zeta_stat_rel);
   EXPECT_EQ(restored.est.back().imu_gaps, 1u);
-  EXPECT_GT(worst, 0.0);
-  EXPECT_LT(worst, arcmin(0.02));
-  EXPECT_LT(worst_after_restart, arcmin(0.1));
+  EXPECT_GT(att, 0.0);
+  EXPECT_LT(att, arcmin(0.02));
+  EXPECT_LT(zeta_stat, arcmin(0.005));
+  EXPECT_LT(att_rel, 0.05);
+  EXPECT_LT(zeta_stat_rel, 0.05);
 }
 
 TEST(Aligner, CoarserPropagationStepGivesNearlyTheSameResult) {

@@ -365,7 +365,8 @@ TEST(DenoiseRestore, TheMotionDenoisingRemovesIsGivenBackToTheReportedAttitude) 
   // Stated as motion, what it removed is given back to the reported attitude (and to the total
   // mounting, whose ζ_flex block is the vibration): φ and ζ are no worse than on raw data (10
   // runs at 90 s: 0.10′ against 0.22′; denoised without the restore 0.76′), and the boresight
-  // keeps denoising's gain — the filter is the same one, only the report differs.
+  // keeps denoising's gain — the filter is the same one but for the coning between the kept and
+  // the removed motion, which its increments now carry (core::split_coning).
   const std::string base = "vatt30+match_noise=measured+vibration_states=measured";
   const Cell cell = run_cell(match_rate_motion_cell(0.5),
                              {base, base + "+denoise=on", base + "+vibration_source=motion+denoise=on"}, 10);
@@ -379,12 +380,44 @@ TEST(DenoiseRestore, TheMotionDenoisingRemovesIsGivenBackToTheReportedAttitude) 
     EXPECT_LT(restored, 1.05 * off) << static_cast<int>(q);
   }
   EXPECT_LT(cell.rms_zeta_stat(1), 0.7 * cell.rms_zeta_stat(0));
+  EXPECT_LT(cell.rms_zeta_stat(2), 1.02 * cell.rms_zeta_stat(1));
   for (std::size_t i = 0; i < 10; ++i) {
     const pipeline::AlignmentEstimate &on = cell.r.runs[1][i].final_estimate,
                                       &restored = cell.r.runs[2][i].final_estimate;
-    EXPECT_EQ((restored.zeta_stat_rad - on.zeta_stat_rad).norm(), 0.0) << i;
-    EXPECT_EQ((restored.zeta_stat_sigma_rad - on.zeta_stat_sigma_rad).norm(), 0.0) << i;
+    // a 20 Hz mode lies wholly above the edges: the kept motion has no vibration to cone with
+    EXPECT_LT((restored.zeta_stat_rad - on.zeta_stat_rad).norm(), units::arcmin(0.02)) << i;
+    EXPECT_LT((restored.zeta_stat_sigma_rad - on.zeta_stat_sigma_rad).norm(), 0.01 * on.zeta_stat_sigma_rad.norm())
+        << i;
     EXPECT_GT((restored.q_bn.coeffs() - on.q_bn.coeffs()).norm(), 0.0) << i;
+  }
+}
+
+TEST(DenoiseRestore, AResonanceAcrossTheEdgeCostsNoAccuracyOnceTheKeptMotionConesWithTheRemoved) {
+  // The map's rigid "motion inside" cell at 20× (8 Hz, ξ = 0.1, 4′; 4 Hz, 400 mg): the cascade
+  // keeps most of the mode and takes its upper part, so the kept and the removed motion cone with
+  // each other. Without that term in the filter's increments denoising was 6–7 % worse than raw
+  // data at 90 s on these seeds (1.06–1.08 over seeds 31–130); with it, no worse.
+  const std::string base = ::testing::TempDir() + "/tadds_restore_cone_" + std::to_string(::getpid());
+  std::ofstream(base + ".yaml") << "name: cell\ninstallation: " << TADDS_SOURCE_DIR
+                                << "/examples/aircraft/paper_pylon_rigid.yaml\n"
+                                << "truth:\n  - sensor_id: 1\n    misalignment_deg: [0.5, 1.0, 1.0]\n"
+                                << "    structure: {model: rigid, vibration: {angular: [{frequency_hz: 8.0, damping: "
+                                   "0.1, sigma_arcmin: 4}], linear: [{frequency_hz: 4.0, damping: 0.1, sigma_mg: "
+                                   "400}]}}\n";
+  MonteCarloConfig c;
+  c.scenario = sim::load_scenario(base + ".yaml");
+  std::remove((base + ".yaml").c_str());
+  c.runs = 30;
+  c.first_seed = 31;
+  const std::string best = "vatt30+match_noise=measured+vibration_states=measured+vibration_source=motion";
+  c.variants = {variant_spec(best), variant_spec(best + "+denoise=on")};
+  const MonteCarloResult r = run_monte_carlo(c);
+  const std::size_t at = index_at(r, 90.0);
+  for (Quantity q : {Quantity::kPhi, Quantity::kZetaStat}) {
+    const double off = stats_at(r, 0, q, at).rms.norm(), on = stats_at(r, 1, q, at).rms.norm();
+    std::printf("quantity %d at 90 s: off %.3f' on %.3f' (on / off %.3f)\n", static_cast<int>(q),
+                off / units::arcmin(1), on / units::arcmin(1), on / off);
+    EXPECT_LT(on, 1.03 * off) << static_cast<int>(q);
   }
 }
 

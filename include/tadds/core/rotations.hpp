@@ -123,4 +123,15 @@ inline Mat3 so3_left_jacobian_inv(const Vec3& rv) {
   return Mat3::Identity() - 0.5 * k + c * k * k;
 }
 
+/// The coning between two parts of a split stream of increments: R integrates the whole
+/// increments a_k + r_k, D the kept ones a_k plus this term, ρ_k = ρ_{k−1} + r_k is the split-off
+/// part as an angle, and then R_k = D_k exp([ρ_k×]). By Baker-Campbell-Hausdorff to second order,
+///   log(exp(ρ_{k−1}) exp(a_k + r_k) exp(−ρ_k)) = a_k + ρ_{k−1}×a_k + ½ ρ_{k−1}×r_k + ½ r_k×a_k.
+/// Without it D drifts from R exp(−ρ): products of two oscillations of one band rectify. `a_k` may
+/// be the kept increment's oscillating part only (its slow part against a zero-mean ρ is a
+/// first-order wobble that does not accumulate).
+inline Vec3 split_coning(const Vec3& a_k, const Vec3& rho_prev, const Vec3& r_k) {
+  return rho_prev.cross(a_k) + 0.5 * rho_prev.cross(r_k) + 0.5 * r_k.cross(a_k);
+}
+
 }  // namespace tadds::core
