@@ -165,17 +165,22 @@ namespace {
 
 /// The rigid wing with an angular motion mode at the attitude-matching rate (20 Hz, damping 0.05,
 /// `sigma_arcmin` per axis), undeclared by the installation.
-sim::Scenario match_rate_motion_cell(double sigma_arcmin) {
-  const std::string base = ::testing::TempDir() + "/tadds_alias_" + std::to_string(::getpid());
+/// A rigid-wing cell of the map's installation (which states no vibration) whose SIMU vibrates as
+/// `vibration` (the scenario's structure.vibration, YAML flow style).
+sim::Scenario rigid_motion_cell(const std::string& name, const std::string& vibration) {
+  const std::string base = ::testing::TempDir() + "/tadds_" + name + "_" + std::to_string(::getpid());
   std::ofstream(base + ".yaml") << "name: cell\ninstallation: " << TADDS_SOURCE_DIR
                                 << "/examples/aircraft/paper_pylon_rigid.yaml\n"
                                 << "truth:\n  - sensor_id: 1\n    misalignment_deg: [0.5, 1.0, 1.0]\n"
-                                << "    structure: {model: rigid, vibration: {angular: [{frequency_hz: 20.0, "
-                                   "damping: 0.05, sigma_arcmin: "
-                                << sigma_arcmin << "}], linear: []}}\n";
+                                << "    structure: {model: rigid, vibration: " << vibration << "}\n";
   sim::Scenario sc = sim::load_scenario(base + ".yaml");
   std::remove((base + ".yaml").c_str());
   return sc;
+}
+
+sim::Scenario match_rate_motion_cell(double sigma_arcmin) {
+  return rigid_motion_cell("alias", "{angular: [{frequency_hz: 20.0, damping: 0.05, sigma_arcmin: " +
+                                        std::to_string(sigma_arcmin) + "}], linear: []}");
 }
 
 }  // namespace
@@ -397,16 +402,10 @@ TEST(DenoiseRestore, AResonanceAcrossTheEdgeCostsNoAccuracyOnceTheKeptMotionCone
   // keeps most of the mode and takes its upper part, so the kept and the removed motion cone with
   // each other. Without that term in the filter's increments denoising was 6–7 % worse than raw
   // data at 90 s on these seeds (1.06–1.08 over seeds 31–130); with it, no worse.
-  const std::string base = ::testing::TempDir() + "/tadds_restore_cone_" + std::to_string(::getpid());
-  std::ofstream(base + ".yaml") << "name: cell\ninstallation: " << TADDS_SOURCE_DIR
-                                << "/examples/aircraft/paper_pylon_rigid.yaml\n"
-                                << "truth:\n  - sensor_id: 1\n    misalignment_deg: [0.5, 1.0, 1.0]\n"
-                                << "    structure: {model: rigid, vibration: {angular: [{frequency_hz: 8.0, damping: "
-                                   "0.1, sigma_arcmin: 4}], linear: [{frequency_hz: 4.0, damping: 0.1, sigma_mg: "
-                                   "400}]}}\n";
   MonteCarloConfig c;
-  c.scenario = sim::load_scenario(base + ".yaml");
-  std::remove((base + ".yaml").c_str());
+  c.scenario = rigid_motion_cell("restore_cone",
+                                 "{angular: [{frequency_hz: 8.0, damping: 0.1, sigma_arcmin: 4}], linear: "
+                                 "[{frequency_hz: 4.0, damping: 0.1, sigma_mg: 400}]}");
   c.runs = 30;
   c.first_seed = 31;
   const std::string best = "vatt30+match_noise=measured+vibration_states=measured+vibration_source=motion";
