@@ -127,6 +127,21 @@ SecuredRun secured_run_with(const std::string& tag,
   return r;
 }
 
+/// secured_run_with(tag, make), once more when `stalled(align log)` says that Fast DDS 2.9.1 left the
+/// handshake of `who` and the aligner stalled (a race of its own, docs/latency.md "A secure case
+/// that is never answered joins again"): the check under test was then never reached.
+SecuredRun secured_run_unless_stalled(const std::string& tag,
+                                      const std::function<std::vector<Intruder>(const SecuredRun&)>& make,
+                                      const std::function<bool(const std::string&)>& stalled, const std::string& who) {
+  SecuredRun r = secured_run_with(tag, make);
+  if (stalled(r.align_log)) {
+    std::fprintf(stderr, "the %s / align handshake stalled (Fast DDS 2.9.1): running the scenario again\n",
+                 who.c_str());
+    r = secured_run_with(tag, make);
+  }
+  return r;
+}
+
 }  // namespace
 
 TEST(SecureRun, EqualsTheUnsecuredRunTo1e9) {
@@ -173,25 +188,22 @@ TEST(SecureIntruders, UnsecuredParticipantsDiscoverNothingAndReadNothing) {
 }
 
 TEST(SecureIntruders, SelfSignedIdentityIsRejectedAndBadFilesRefusedAtStart) {
-  const auto scenario = [] {
-    return secured_run_with("selfsigned", [](const SecuredRun& s) {
-      const std::string in = s.intruders.string();
-      return std::vector<Intruder>{
-          {"selfsigned", "simu --speed 8 --sensor-id 1 --security " + in +
-                             "/selfsigned --identity simu-1 --qos-participant tadds.participant.secure_udp "
-                             "--qos-imu-writer tadds.imu.reliable.writer"},
-          {"tampered", "simu --sensor-id 1 --security " + in + "/tampered --identity simu-1"},
-          {"expired", "simu --sensor-id 1 --security " + in + "/expired --identity simu-1"}};
-    });
-  };
-  auto r = scenario();
-  // If the genuine simu-1 and the aligner never authenticated each other, Fast DDS 2.9.1 left
-  // their handshake stalled (as in ASimuIdentityCannotPublishAnotherStationsSensor below) and no
-  // IMU sample reached the aligner: nothing of the intruders was tested. Then once more, saying so.
-  if (!has(r.align_log, "(CN=simu-1,O=tadds,C=ZZ) authenticated and authorized")) {
-    std::fprintf(stderr, "the simu-1 / align handshake stalled (Fast DDS 2.9.1): running the scenario again\n");
-    r = scenario();
-  }
+  // If the genuine simu-1 and the aligner never authenticated each other, no IMU sample reached
+  // the aligner and nothing of the intruders was tested (as in
+  // ASimuIdentityCannotPublishAnotherStationsSensor below).
+  const auto r = secured_run_unless_stalled(
+      "selfsigned",
+      [](const SecuredRun& s) {
+        const std::string in = s.intruders.string();
+        return std::vector<Intruder>{
+            {"selfsigned", "simu --speed 8 --sensor-id 1 --security " + in +
+                               "/selfsigned --identity simu-1 --qos-participant tadds.participant.secure_udp "
+                               "--qos-imu-writer tadds.imu.reliable.writer"},
+            {"tampered", "simu --sensor-id 1 --security " + in + "/tampered --identity simu-1"},
+            {"expired", "simu --sensor-id 1 --security " + in + "/expired --identity simu-1"}};
+      },
+      [](const std::string& log) { return !has(log, "(CN=simu-1,O=tadds,C=ZZ) authenticated and authorized"); },
+      "simu-1");
   ASSERT_EQ(r.rc, 0) << r.out << r.align_log;
   expect_same_alignment(r.dir / "run" / "align_1.csv", offline_reference(r.dir));
   // (b) it ran, its peers did not accept it, it matched nothing, no sample of it was taken.
@@ -248,23 +260,20 @@ TEST(SecureIntruders, IdentitiesPublishingWhatTheirPermissionsDoNotGrantAreDenie
 }
 
 TEST(SecureIntruders, ASimuIdentityCannotPublishAnotherStationsSensor) {
-  const auto scenario = [] {
-    return secured_run_with("wrong_sensor", [](const SecuredRun& s) {
-      return std::vector<Intruder>{{"simu2_as_1", "simu --speed 8 --sensor-id 1 --security " + s.pki.string() +
-                                                      " --identity simu-2 --qos-participant "
-                                                      "tadds.participant.secure_udp --qos-imu-writer "
-                                                      "tadds.imu.reliable.writer"}};
-    });
-  };
-  auto r = scenario();
   // simu-2 is a valid identity: if it and the aligner are still not authenticated 10 s after
-  // discovery, Fast DDS 2.9.1 left their handshake stalled (a race of its own, docs/latency.md "A
-  // secure case that is never answered joins again"), and the intruder never reached the check
-  // under test. Then the scenario runs once more, saying so.
-  if (has(r.align_log, "(CN=simu-2,O=tadds,C=ZZ) (claimed CA CN=tadds identity CA,O=tadds,C=ZZ) not authenticated")) {
-    std::fprintf(stderr, "the simu-2 / align handshake stalled (Fast DDS 2.9.1): running the scenario again\n");
-    r = scenario();
-  }
+  // discovery, their handshake stalled and the intruder never reached the check under test.
+  const auto r = secured_run_unless_stalled(
+      "wrong_sensor",
+      [](const SecuredRun& s) {
+        return std::vector<Intruder>{{"simu2_as_1", "simu --speed 8 --sensor-id 1 --security " + s.pki.string() +
+                                                        " --identity simu-2 --qos-participant "
+                                                        "tadds.participant.secure_udp --qos-imu-writer "
+                                                        "tadds.imu.reliable.writer"}};
+      },
+      [](const std::string& log) {
+        return has(log, "(CN=simu-2,O=tadds,C=ZZ) (claimed CA CN=tadds identity CA,O=tadds,C=ZZ) not authenticated");
+      },
+      "simu-2");
   ASSERT_EQ(r.rc, 0) << r.out << r.align_log;
   expect_same_alignment(r.dir / "run" / "align_1.csv", offline_reference(r.dir));
   // DDS lets simu-2 publish the IMU topic (its permissions grant it) ...
