@@ -251,6 +251,34 @@ TEST(ProcessModel, SecondOrderFlexureDiscretisationMatchesExpmAndVanLoan) {
   q.flex2_damping = Vec3(0.1, 0.05, 2.0);
   expect_discretisation_matches_expm_and_van_loan<LayoutVAtt24>(q, {Vec3::Zero()});
   expect_discretisation_matches_expm_and_van_loan<LayoutVAtt30>(q, {Vec3::Zero()});
+  // and two of them in the band-pass form (the noise on ζ, F's −2ξβ on ζ's diagonal)
+  q.flex2_bandpass = {true, false, true};
+  expect_discretisation_matches_expm_and_van_loan<LayoutVAtt24>(q, {Vec3::Zero()});
+  expect_discretisation_matches_expm_and_van_loan<LayoutVAtt30>(q, {Vec3::Zero()});
+}
+
+TEST(ProcessModel, BandPassModeIsTheRateOfTheResonance) {
+  // ζ = ẋ of ẍ = −ω² x − 2ξω ẋ + η: its stationary variance is q/(4ξω) and the second state's
+  // (u = −ω² x) ω² q/(4ξω), uncorrelated; one step of either form moves x's rate alike.
+  for (double w : {2 * M_PI * 8.0, 2 * M_PI * 20.0})
+    for (double xi : {0.005, 0.045, 0.2})
+      for (double dt : {1e-4, 0.005, 0.05}) {
+        const double sigma = 6e-4, q = 4 * xi * w * sigma * sigma;
+        const Flex2Step bp = Flex2Step::of_bandpass(w, xi, q, dt);
+        Eigen::Matrix2d p = Eigen::Matrix2d::Zero();
+        p(0, 0) = sigma * sigma;
+        p(1, 1) = w * w * sigma * sigma;
+        const Eigen::Matrix2d p1 = bp.phi * p * bp.phi.transpose() + bp.qd;
+        EXPECT_LT(std::fabs(p1(0, 0) / p(0, 0) - 1), 1e-9) << w << " " << xi << " " << dt;
+        EXPECT_LT(std::fabs(p1(1, 1) / p(1, 1) - 1), 1e-9) << w << " " << xi << " " << dt;
+        EXPECT_LT(std::fabs(p1(0, 1)) / std::sqrt(p(0, 0) * p(1, 1)), 1e-9) << w << " " << xi << " " << dt;
+        // from (x, ẋ) = (1e-5, 2e-4): ζ after a step is the companion form's ẋ after it
+        const Flex2Step cf = Flex2Step::of_damped(w, xi, q, dt);
+        const Eigen::Vector2d s0(1e-5, 2e-4), z0(s0(1), -w * w * s0(0));
+        const Eigen::Vector2d s1 = cf.phi * s0, z1 = bp.phi * z0;
+        EXPECT_NEAR(z1(0), s1(1), 1e-12 * (std::fabs(s1(1)) + w * 1e-5)) << w << " " << xi << " " << dt;
+        EXPECT_NEAR(z1(1), -w * w * s1(0), 1e-12 * w * w * 1e-5) << w << " " << xi << " " << dt;
+      }
 }
 
 TEST(ProcessModel, ResonantStepKeepsTheStationaryCovariance) {

@@ -29,6 +29,7 @@
 // the second-order one, discretised exactly), so Φ differs from I only there; the filter
 // propagates P with that structure (ekf.hpp).
 
+#include <array>
 #include <cmath>
 #include <unsupported/Eigen/MatrixFunctions>
 
@@ -65,6 +66,14 @@ struct ProcessNoise {
   /// Damping ratio ξ of that block: ζ̈ = −β² ζ − 2ξβ ζ̇ + η (1: critically damped; < 1: a
   /// resonance at β rad/s, stationary variance q/(4ξβ³)).
   core::Vec3 flex2_damping = core::Vec3::Ones();
+  /// Per axis, that block as a band-pass resonance instead: ζ is the rate of the resonance above,
+  /// ζ = ẋ, ẍ = −β² x − 2ξβ ẋ + η, so ζ has no power at zero frequency (a disturbance of the
+  /// outputs that is not motion: power at zero frequency would be a bias or a random walk, which
+  /// their own states carry). With the second state u = −β² x (observer form, noise on ζ):
+  ///   ζ̇ = −2ξβ ζ + u + η,  u̇ = −β² ζ,
+  /// stationary variances q/(4ξβ) (ζ) and β² q/(4ξβ) (u), uncorrelated: q = 4ξβσ², η of density q
+  /// [rad/s/√Hz]² (flex2_noise_radps2_rthz then holds √q in those units).
+  std::array<bool, 3> flex2_bandpass{};
   /// Layouts with r_f, ṙ_f blocks (30 states): the lever arm's linear flexure, the same
   /// critically damped second-order process (per MINS axis, a frame).
   core::Vec3 lever_flex_beta_per_s = core::Vec3::Zero();       ///< β_r [1/s] (> 0 per axis)
@@ -82,7 +91,23 @@ struct Flex2Step {
   /// from the exponential of [[−A, G q Gᵀ], [0, Aᵀ]] dt (exact; its rounding grows with ‖A dt‖, ~1e-9
   /// relative at ω dt = 6, far beyond a filter step).
   static Flex2Step of_damped(double omega, double xi, double q, double dt);
+  /// The band-pass form of ProcessNoise::flex2_bandpass, (ζ, u) with the noise on ζ: the same
+  /// process as of_damped's in z = T s, T = [[0, 1], [−ω², 0]] (ζ = ẋ, u = −ω² x), so
+  /// Φ_z = T Φ T⁻¹, Q_z = T Q_d Tᵀ.
+  static Flex2Step of_bandpass(double omega, double xi, double q, double dt);
 };
+
+inline Flex2Step Flex2Step::of_bandpass(double omega, double xi, double q, double dt) {
+  const Flex2Step s = of_damped(omega, xi, q, dt);
+  Eigen::Matrix2d t, t_inv;
+  t << 0.0, 1.0, -omega * omega, 0.0;
+  t_inv << 0.0, -1.0 / (omega * omega), 1.0, 0.0;
+  Flex2Step st;
+  st.phi = t * s.phi * t_inv;
+  st.qd = t * s.qd * t.transpose();
+  st.qd = 0.5 * (st.qd + st.qd.transpose()).eval();
+  return st;
+}
 
 inline Flex2Step Flex2Step::of_damped(double omega, double xi, double q, double dt) {
   if (xi == 1.0) return of(omega, q, dt);
@@ -156,23 +181,28 @@ struct DiscreteModel {
 };
 
 namespace detail {
-/// F of a second-order block: ẋ = v, v̇ = −β² x − 2ξβ v, per axis (ξ = 1: critically damped).
+/// F of a second-order block: ẋ = v, v̇ = −β² x − 2ξβ v, per axis (ξ = 1: critically damped); on
+/// a band-pass axis ẋ = −2ξβ x + v, v̇ = −β² x (ProcessNoise::flex2_bandpass).
 template <class Cov>
-void second_order_F(Cov& f, int x_off, int v_off, const core::Vec3& beta, const core::Vec3& xi = core::Vec3::Ones()) {
+void second_order_F(Cov& f, int x_off, int v_off, const core::Vec3& beta, const core::Vec3& xi = core::Vec3::Ones(),
+                    const std::array<bool, 3>& bandpass = {}) {
   for (int i = 0; i < 3; ++i) {
-    f(x_off + i, v_off + i) = 1.0;
-    f(v_off + i, x_off + i) = -beta[i] * beta[i];
-    f(v_off + i, v_off + i) = -2.0 * xi[i] * beta[i];
+    const int x = x_off + i, v = v_off + i;
+    f(x, v) = 1.0;
+    f(v, x) = -beta[i] * beta[i];
+    (bandpass[static_cast<std::size_t>(i)] ? f(x, x) : f(v, v)) = -2.0 * xi[i] * beta[i];
   }
 }
 /// Exact Φ (into the 6×6 block `phi6`, x then v) and Q_d (into `qd`) of that block over dt; the
-/// driving noise density per axis is qc(v, v).
+/// driving noise density per axis is qc(v, v) (qc(x, x) on a band-pass axis).
 template <class Cov>
 void second_order_discrete(Eigen::Matrix<double, 6, 6>& phi6, Cov& qd, const Cov& qc, int x_off, int v_off,
-                           const core::Vec3& beta, double dt, const core::Vec3& xi = core::Vec3::Ones()) {
+                           const core::Vec3& beta, double dt, const core::Vec3& xi = core::Vec3::Ones(),
+                           const std::array<bool, 3>& bandpass = {}) {
   for (int i = 0; i < 3; ++i) {
     const int x = x_off + i, v = v_off + i;
-    const Flex2Step st = Flex2Step::of_damped(beta[i], xi[i], qc(v, v), dt);
+    const Flex2Step st = bandpass[static_cast<std::size_t>(i)] ? Flex2Step::of_bandpass(beta[i], xi[i], qc(x, x), dt)
+                                                               : Flex2Step::of_damped(beta[i], xi[i], qc(v, v), dt);
     phi6(i, i) = st.phi(0, 0);
     phi6(i, 3 + i) = st.phi(0, 1);
     phi6(3 + i, i) = st.phi(1, 0);
@@ -217,7 +247,7 @@ class ProcessModel {
     StateCov<L> f = StateCov<L>::Zero();
     f.template topRows<kDyn>() = jacobian_top(in, transport_rate_terms);
     if constexpr (kHasFlexRate<L>) {
-      detail::second_order_F(f, L::kZetaFlex, L::kZetaFlexRate, q.flex2_beta_per_s, q.flex2_damping);
+      detail::second_order_F(f, L::kZetaFlex, L::kZetaFlexRate, q.flex2_beta_per_s, q.flex2_damping, q.flex2_bandpass);
     } else if constexpr (kHasFlex<L>) {
       for (int i = 0; i < 3; ++i) {
         if (q.flex_tau_s[i] > 0.0) f(L::kZetaFlex + i, L::kZetaFlex + i) = -1.0 / q.flex_tau_s[i];
@@ -251,7 +281,10 @@ class ProcessModel {
     qc.template block<3, 3>(L::kAccelBias, L::kAccelBias) = q.accel_bias_rw_mps2_rts.cwiseAbs2().asDiagonal();
     qc.template block<3, 3>(L::kGyroBias, L::kGyroBias) = q.gyro_bias_rw_radps_rts.cwiseAbs2().asDiagonal();
     if constexpr (kHasFlexRate<L>) {
-      qc.template block<3, 3>(L::kZetaFlexRate, L::kZetaFlexRate) = q.flex2_noise_radps2_rthz.cwiseAbs2().asDiagonal();
+      for (int i = 0; i < 3; ++i) {  // the driving noise on ζ̇ (on ζ on a band-pass axis)
+        const int k = (q.flex2_bandpass[static_cast<std::size_t>(i)] ? L::kZetaFlex : L::kZetaFlexRate) + i;
+        qc(k, k) = q.flex2_noise_radps2_rthz[i] * q.flex2_noise_radps2_rthz[i];
+      }
     } else if constexpr (kHasFlex<L>) {
       qc.template block<3, 3>(L::kZetaFlex, L::kZetaFlex) = q.flex_rw_rad_rts.cwiseAbs2().asDiagonal();
     }
@@ -277,7 +310,7 @@ class ProcessModel {
     d.qd.template topLeftCorner<kDyn, kDyn>() += (dt * dt * dt / 3.0) * (fq * f_top.transpose());
     if constexpr (kHasFlexRate<L>) {
       detail::second_order_discrete(d.flex_phi, d.qd, qc, L::kZetaFlex, L::kZetaFlexRate, q.flex2_beta_per_s, dt,
-                                    q.flex2_damping);
+                                    q.flex2_damping, q.flex2_bandpass);
     } else if constexpr (kHasFlex<L>) {
       for (int i = 0; i < 3; ++i) {
         const double tau = q.flex_tau_s[i];
