@@ -262,6 +262,7 @@ struct Aligner::Impl {
       vc.fs_hz = hz;
       vc.estimate_mode = cfg.vibration_mode_from_data;
       vc.estimate_rectification = cfg.vibration_is_sensor_output;
+      vc.bandpass_modes = cfg.vibration_is_sensor_output;
       if (cfg.att_match_mean && cfg.att_update_hz > 0.0)
         vc.angle_mean_samples =
             std::clamp(static_cast<int>(std::lround(hz / cfg.att_update_hz)), 1, VibrationMeter::kMaxMean);

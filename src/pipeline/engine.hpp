@@ -162,8 +162,11 @@ class Engine final : public EngineBase {
         const double w = 2.0 * units::kPi * m.frequency_hz;
         process_.flex2_beta_per_s[ax] = w;
         process_.flex2_damping[ax] = m.damping;
-        process_.flex2_noise_radps2_rthz[ax] = std::sqrt(4.0 * m.damping * w * w * w) * m.sigma_rad;
-        if (restart[static_cast<std::size_t>(ax)]) {  // stationary: ζ 1σ = σ, ζ̇ 1σ = ωσ, uncorrelated
+        process_.flex2_bandpass[static_cast<std::size_t>(ax)] = m.bandpass;
+        process_.flex2_noise_radps2_rthz[ax] =
+            std::sqrt(4.0 * m.damping * w * (m.bandpass ? 1.0 : w * w)) * m.sigma_rad;
+        // stationary in either form: ζ 1σ = σ, the second state's 1σ = ωσ, uncorrelated
+        if (restart[static_cast<std::size_t>(ax)]) {
           ekf_.restart_state(L::kZetaFlex + ax, m.sigma_rad * m.sigma_rad);
           ekf_.restart_state(L::kZetaFlexRate + ax, w * w * m.sigma_rad * m.sigma_rad);
         }

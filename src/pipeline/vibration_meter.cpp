@@ -124,15 +124,27 @@ std::array<VibrationMeter::Mode, 3> VibrationMeter::angular_modes() const {
     const double d = curv < 0.0 ? std::clamp(0.5 * (ym - yp) / curv, -0.5, 0.5) : 0.0;
     const double rho = y0 - 0.25 * (ym - yp) * d;
     if (!(rho > 0.05)) continue;
-    const double td = (k + d) * dt_;
+    const double tp = (k + d) * dt_;
     const double lambda = -std::log(std::min(rho, 1.0 - 1e-9));
+    double xi = lambda / std::sqrt(4.0 * units::kPi * units::kPi + lambda * lambda);
+    double td = tp;
+    if (cfg_.bandpass_modes) {
+      // the band-pass form peaks at τ_p = T_d (1 − ξ/π) with ρ(τ_p) = e^{−ξω τ_p} (both to
+      // < 0.1 % up to ξ = 0.2): λ = 2πξ (1 − ξ/π)/√(1 − ξ²), a fixed point that converges in a few
+      for (int it = 0; it < 8; ++it)
+        xi = lambda * std::sqrt(1.0 - xi * xi) / (2.0 * units::kPi * (1.0 - xi / units::kPi));
+      td = tp / (1.0 - xi / units::kPi);
+    }
     // at least 0.005: a pure tone (ξ → 0) would leave the filter's mode without process noise
-    const double xi = std::max(0.005, lambda / std::sqrt(4.0 * units::kPi * units::kPi + lambda * lambda));
+    xi = std::max(0.005, xi);
     const double f = 1.0 / (td * std::sqrt(1.0 - xi * xi));
     if (f < 2.0 * cfg_.corner_hz) continue;
-    const double share = core::GaussMarkov::resonant2(f, xi, 1.0).variance_above(cfg_.corner_hz);
+    // the share of the angle's variance above f_c: of x (resonance) or of ẋ (band-pass)
+    const core::GaussMarkov gm = core::GaussMarkov::resonant2(f, xi, 1.0);
+    const double share = cfg_.bandpass_modes ? gm.variance_above(cfg_.corner_hz, 1) / gm.p_inf()(1, 1)
+                                             : gm.variance_above(cfg_.corner_hz);
     if (!(share > 0.0)) continue;
-    out[a] = Mode{true, f, xi, std::sqrt(r[0] / share)};
+    out[a] = Mode{true, f, xi, std::sqrt(r[0] / share), cfg_.bandpass_modes};
   }
   return out;
 }

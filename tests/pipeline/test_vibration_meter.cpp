@@ -226,11 +226,15 @@ TEST(GaussMarkovVarianceAbove, TheMeanOfNSamplesAgreesWithItsAutocorrelationSum)
 
 namespace {
 
-/// Feeds `seconds` of a stationary Gauss-Markov angle on x (and `other` on y) into a meter with
-/// estimate_mode; returns the x modes read every second once ready.
-std::vector<VibrationMeter::Mode> modes_of(const core::GaussMarkov& gm, double seconds, std::uint64_t seed) {
+/// Feeds `seconds` of a stationary Gauss-Markov angle on x into a meter with estimate_mode;
+/// returns the x modes read every second once ready. With `bandpass` the angle is the process's
+/// rate ẋ and the meter reads band-pass modes.
+std::vector<VibrationMeter::Mode> modes_of(const core::GaussMarkov& gm, double seconds, std::uint64_t seed,
+                                           bool bandpass = false) {
   VibrationMeter::Config cfg;
   cfg.estimate_mode = true;
+  cfg.bandpass_modes = bandpass;
+  const int component = bandpass ? 1 : 0;
   VibrationMeter m(cfg);
   const core::GaussMarkov::Discrete d = gm.discretize(1.0 / kFs);
   std::mt19937_64 rng(seed);
@@ -244,7 +248,7 @@ std::vector<VibrationMeter::Mode> modes_of(const core::GaussMarkov& gm, double s
     const Eigen::VectorXd next = d.phi * s + d.l * z;
     core::ImuIncrement inc;
     inc.dt_s = 1.0 / kFs;
-    inc.dtheta_b_rad.x() = next(0) - s(0);
+    inc.dtheta_b_rad.x() = next(component) - s(component);
     m.push(inc);
     s = next;
     if (m.ready() && k % 200 == 0) {
@@ -291,6 +295,32 @@ TEST(VibrationMeter, AResonanceIsReadOffTheAutocorrelationAtItsFrequencyDampingA
     EXPECT_LT(fx, 0.05) << c.f_hz << " Hz";
     EXPECT_LT(xx, 0.4) << c.f_hz << " Hz";
     EXPECT_LT(sx, 0.2) << c.f_hz << " Hz";
+  }
+}
+
+TEST(VibrationMeter, ABandPassModeIsReadAtItsFrequencyDampingAndSigma) {
+  // an output disturbance's shape: the rate of a resonance (no power at zero frequency), σ of
+  // that rate; the map's sensor band (6.4–9.6 Hz) reads as ~8 Hz, ξ ~0.045
+  struct Case {
+    double f_hz, xi, sigma_arcmin;
+  };
+  for (const Case c : {Case{8.0, 0.045, 2.0}, Case{20.0, 0.05, 0.1}, Case{12.0, 0.2, 1.0}}) {
+    const double w = 2.0 * units::kPi * c.f_hz;
+    const auto modes =
+        modes_of(core::GaussMarkov::resonant2(c.f_hz, c.xi, units::arcmin(c.sigma_arcmin) / w), 120.0, 3, true);
+    ASSERT_GT(modes.size(), 100u);
+    double f = 0.0, xi = 0.0, sig = 0.0;
+    for (const auto& m : modes) {
+      ASSERT_TRUE(m.valid) << c.f_hz << " Hz: every reading finds the mode";
+      EXPECT_TRUE(m.bandpass);
+      f += m.frequency_hz;
+      xi += m.damping;
+      sig += m.sigma_rad;
+    }
+    const double n = static_cast<double>(modes.size());
+    EXPECT_NEAR(f / n, c.f_hz, 0.02 * c.f_hz);
+    EXPECT_NEAR(xi / n, c.xi, 0.2 * c.xi);
+    EXPECT_NEAR(units::to_arcmin(sig / n), c.sigma_arcmin, 0.05 * c.sigma_arcmin);
   }
 }
 

@@ -106,7 +106,9 @@ struct AlignerConfig {
   /// sees φ + C̃_bn ζ either way, so it is part of the SIMU's attitude error. Tracked in the ζ_flex
   /// block (flex_block_is_vibration), u = C̃_bn ζ_flex: estimates and snapshots report the
   /// attitude exp([u×]) C̃_bn with φ + u's covariance, and the mounting as ζ_stat alone. Not tracked
-  /// (the meter's excess, match_noise_from_data): its variance is added to the reported φ's.
+  /// (the meter's excess, match_noise_from_data): its variance is added to the reported φ's. The
+  /// modes read off the data are then band-pass resonances (VibrationMeter::Config::bandpass_modes:
+  /// no power at zero frequency).
   bool vibration_is_sensor_output = false;
   /// The vibration is the SIMU's motion: what denoising takes out of its increments (raw − denoised,
   /// integrated to an angle δ_b and high-passed with removed_motion_tau_s) is given back to the

@@ -30,6 +30,14 @@
 // or with fewer than 4 samples a period, gives no mode on that axis. With estimate_mode, ready()
 // also waits for K lags of the mean.
 //
+// With bandpass_modes the mode is read in its band-pass form, the angle being the resonance's
+// rate ζ = ẋ: ρ(τ) = e^{−ξωτ}(cos ω_d τ − ξ/√(1−ξ²) sin ω_d τ), the same decay but no power at zero
+// frequency — the shape of a disturbance of the outputs (in-band pickup: a part at zero frequency
+// would be a bias or a random walk, which have their own states), where the resonance's
+// 4ξσ²/ω at zero frequency would teach the filter a slow wander of the attitude that the data
+// does not have. Its peak after the first negative lobe is at τ_p = T_d (1 − ξ/π) with
+// ρ(τ_p) = e^{−ξωτ_p}; σ² is r(0) over the share of ẋ's variance above f_c.
+//
 // With estimate_rectification, it also measures what the strapdown integration makes of that
 // content when it is a disturbance of the outputs rather than motion: integrating increments
 // δθ_k that do not commute adds ½ Σ θ_{k−1} × δθ_k to the attitude (coning; θ the high-passed
@@ -61,6 +69,8 @@ class VibrationMeter {
     /// match on an interval's mean: the samples of one match interval); 1: of each sample.
     int angle_mean_samples = 1;
     bool estimate_mode = false;  ///< the autocovariance for angular_modes()
+    /// Read the modes in their band-pass form (header comment): a disturbance of the outputs.
+    bool bandpass_modes = false;
     /// Memory of that autocovariance's exponential mean: longer than memory_s, as a structure's
     /// modes change more slowly than the vibration's level (with 5 s, ξ read ±50 %).
     double mode_memory_s = 30.0;
@@ -75,6 +85,8 @@ class VibrationMeter {
     double frequency_hz = 0.0;  ///< undamped, ω/2π
     double damping = 0.0;       ///< ξ
     double sigma_rad = 0.0;     ///< of the angle (all of the mode, not only above f_c)
+    /// The angle is the resonance's rate, ζ = ẋ (no power at zero frequency), not x.
+    bool bandpass = false;
   };
   explicit VibrationMeter(const Config& c);
   void push(const core::ImuIncrement& s);
