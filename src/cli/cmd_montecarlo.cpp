@@ -332,8 +332,9 @@ void register_montecarlo(CLI::App& app, Context& ctx) {
                   "the model, as filter.denoise in an installation, --denoise in align), "
                   "+match_noise=installation|measured (filter.match_noise, --match-noise), "
                   "+att_match=point|mean (filter.att_match, --att-match), +vibration_states=off|on|measured "
-                  "(filter.vibration_states, --vibration-states) and +vibration_source=unstated|motion|sensor "
-                  "(filter.vibration_source, --vibration-source), e.g. vatt30+match_noise=measured")
+                  "(filter.vibration_states, --vibration-states), +vibration_source=unstated|motion|sensor "
+                  "(filter.vibration_source, --vibration-source) and +att_rate_hz=HZ (filter.att_rate_hz, "
+                  "--att-rate; over --att-rate for that variant), e.g. vatt30+match_noise=measured")
       ->capture_default_str();
   sub->add_option("--vel-rate", o->vel_rate_hz,
                   "Velocity-matching rate [Hz] (the study runs at the paper's rates, whatever the installation's "

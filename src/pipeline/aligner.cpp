@@ -26,6 +26,10 @@ namespace {
 
 using namespace detail;
 
+// Attitude-match samples per cycle of a vibration mode carried as states below which the
+// aligner warns (docs/filter.md, "Sampling").
+constexpr double kModeSamplesPerCycle = 10.0;
+
 std::unique_ptr<EngineBase> make_engine(StateModel m, const AlignerConfig& cfg) {
   switch (m) {
     case StateModel::kV15:
@@ -185,8 +189,9 @@ struct Aligner::Impl {
   std::optional<denoise::StreamingDenoiser> den;  // also while probing: it checks dt_s
   std::vector<core::ImuIncrement> probe_raw;      // kAuto: the raw samples the rule looks at
   std::optional<denoise::AutoDecision> decision;
-  std::optional<VibrationMeter> vib;     // match_noise_from_data
-  bool vib_in_p0 = false;                // its excess added to P0 since the last init
+  std::optional<VibrationMeter> vib;  // match_noise_from_data
+  bool vib_in_p0 = false;             // its excess added to P0 since the last init
+  bool warned_sparse_mode = false;
   std::array<bool, 3> mode_in_states{};  // vibration_mode_from_data: the axis's mode is in ζ_flex since the last init
   TimeNs next_mode_ns = 0;               // when the modes are read off the meter again
   Vec3 declared_vel_var_b = Vec3::Zero();  // the installation's in SIMU axes: diag(C_ab diag(v) C_abᵀ)
@@ -597,6 +602,17 @@ struct Aligner::Impl {
                                   "as states",
                                   cfg.sensor_id, "xyz"[ax], modes[ax].frequency_hz, modes[ax].damping,
                                   units::to_arcmin(modes[ax].sigma_rad)));
+                  // between sparse samples the two-state model has to predict a band it only
+                  // approximates (measured: 2.5 samples a cycle left σ 1.5× too large)
+                  const double per_cycle = cfg.att_update_hz / modes[ax].frequency_hz;
+                  if (cfg.att_update_hz > 0.0 && per_cycle < kModeSamplesPerCycle && !warned_sparse_mode) {
+                    warned_sparse_mode = true;
+                    log(LogLevel::kWarn,
+                        fmt::format("sensor {}: the attitude match at {:g} Hz samples that mode {:.1f} times a cycle; "
+                                    "a mode carried as states wants {:g} or more (filter.att_rate_hz, e.g. every "
+                                    "MINS solution)",
+                                    cfg.sensor_id, cfg.att_update_hz, per_cycle, kModeSamplesPerCycle));
+                  }
                 }
               }
               engine->set_vibration_modes(modes, restart);

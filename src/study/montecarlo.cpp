@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <mutex>
 #include <thread>
 
@@ -29,6 +30,7 @@ config::StationSpec station_of(const MonteCarloConfig& cfg, const VariantSpec& v
   if (v.vibration_states) st.filter.vibration_states = *v.vibration_states;
   if (v.vibration_source) st.filter.vibration_source = *v.vibration_source;
   if (cfg.settings) cfg.settings(st.filter);
+  if (v.att_rate_hz) st.filter.att_rate_hz = *v.att_rate_hz;  // the variant's own, over the study's
   return st;
 }
 
@@ -158,11 +160,17 @@ VariantSpec variant_spec(const std::string& name) {
       } catch (const Error& e) {
         throw Error("variant '" + name + "': " + e.what());
       }
+    } else if (key == "att_rate_hz") {
+      char* end = nullptr;
+      const double hz = std::strtod(value.c_str(), &end);
+      if (value.empty() || end != value.c_str() + value.size() || !std::isfinite(hz) || !(hz > 0.0))
+        throw Error("variant '" + name + "': att_rate_hz '" + value + "': a rate in Hz > 0");
+      v.att_rate_hz = hz;
     } else {
       throw Error("variant '" + name +
                   "': after the model only +denoise=off|on|auto, "
-                  "+match_noise=installation|measured, +att_match=point|mean, +vibration_states=off|on|measured and "
-                  "+vibration_source=unstated|motion|sensor are accepted");
+                  "+match_noise=installation|measured, +att_match=point|mean, +vibration_states=off|on|measured, "
+                  "+vibration_source=unstated|motion|sensor and +att_rate_hz=HZ are accepted");
     }
     at = next;
   }

@@ -24,8 +24,9 @@ namespace {
 
 /// The map's cell "sensor, BAND, 5x, rigid wing" (or the flexing wing, its flexure kept): band
 /// noise on the outputs with the rms of the default angular (gyros) and linear (accelerometers)
-/// vibration modes, no motion vibration.
-sim::Scenario sensor_cell(bool above, double amplitude, bool flexing = false) {
+/// vibration modes, no motion vibration; the MINS attitude exact, or with white noise of that 1σ
+/// (the map's --mins-attitude-noise-arcsec).
+sim::Scenario sensor_cell(bool above, double amplitude, bool flexing = false, double mins_noise_arcsec = 0.0) {
   const double rate_dps = 2.0 * units::kPi * (above ? 20.0 * 0.1 : 8.0 * 0.2) / 60.0 * amplitude;  // 2π f σ
   const double acc_mps2 = 20e-3 * 9.80665 * amplitude;
   const auto triple = [](double x) {
@@ -45,6 +46,9 @@ sim::Scenario sensor_cell(bool above, double amplitude, bool flexing = false) {
                       << "    sensor_disturbance:\n"
                       << "      gyro: {bands: [{" << gyro_band << ", rms_dps: " << triple(rate_dps) << "}]}\n"
                       << "      accel: {bands: [{" << accel_band << ", rms_mps2: " << triple(acc_mps2) << "}]}\n";
+  if (mins_noise_arcsec > 0.0)
+    std::ofstream(path, std::ios::app) << "mins:\n  errors: {attitude_noise_deg: " << mins_noise_arcsec / 3600.0
+                                       << "}\n";
   sim::Scenario sc = sim::load_scenario(path);
   std::remove(path.c_str());
   return sc;
@@ -303,6 +307,32 @@ TEST(VibrationAtTheOutputs, AFlatBandOnARigidMountStaysConsistentAtTwentyTimes) 
     for (int a = 0; a < 3; ++a) {  // 30 runs: an RMS within about ±13 % (1σ)
       EXPECT_GT(st.rms[a] / st.sigma[a], 0.7) << static_cast<int>(q) << " axis " << a;
       EXPECT_LT(st.rms[a] / st.sigma[a], 1.4) << static_cast<int>(q) << " axis " << a;
+    }
+  }
+}
+
+TEST(VibrationAtTheOutputs, AFlatBandInsideTheEdgesIsHonestAtThirtySecondsMatchedOnEveryMinsSolution) {
+  // The same band at 10× (2′ of angle per gyro), the MINS attitude with the 2″ of noise R assumes:
+  // read as one band-pass resonance, the two-state model has to predict the band between attitude
+  // matches; at 20 Hz (2.5 samples a cycle) it does so poorly enough that ζ_stat's σ at 30 s is
+  // 1.5× its error on y (RMS/σ 0.60–0.65); matched on every MINS solution (100 Hz) the boresight
+  // and φ are honest, and more accurate.
+  const std::string v = "vatt30+match_noise=measured+vibration_states=measured+vibration_source=sensor";
+  const Cell cell = run_cell(sensor_cell(false, 10.0, false, 2.0), {v, v + "+att_rate_hz=100"}, 30);
+  const std::vector<double>& t = cell.r.runs[0][0].t_s;
+  const std::size_t at30 = static_cast<std::size_t>(
+      std::find_if(t.begin(), t.end(), [](double x) { return std::abs(x - 30.0) < 1e-6; }) - t.begin());
+  ASSERT_LT(at30, t.size()) << "no estimate at 30 s";
+  const std::size_t end = t.size() - 1;
+  for (std::size_t k : {at30, end}) {
+    for (Quantity q : {Quantity::kZetaStat, Quantity::kPhi}) {
+      const AxisStats sparse = stats_at(cell.r, 0, q, k);
+      const AxisStats dense = stats_at(cell.r, 1, q, k);
+      for (int a = 0; a < 3; ++a) {  // 30 runs: an RMS within about ±13 % (1σ)
+        EXPECT_GT(dense.rms[a] / dense.sigma[a], 0.7) << static_cast<int>(q) << " axis " << a << " at " << k;
+        EXPECT_LT(dense.rms[a] / dense.sigma[a], 1.4) << static_cast<int>(q) << " axis " << a << " at " << k;
+      }
+      EXPECT_LT(dense.rms.norm(), sparse.rms.norm()) << static_cast<int>(q) << " at " << k;
     }
   }
 }

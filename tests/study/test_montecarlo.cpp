@@ -287,4 +287,10 @@ TEST(MonteCarlo, BadConfigurationIsAnError) {
   EXPECT_EQ(variant_spec("vatt+att_match=point").att_match_mean, false);
   EXPECT_NE(tadds::test::error_of([] { variant_spec("vatt+att_match=average"); }).find("+att_match=point|mean"),
             std::string::npos);
+  // +att_rate_hz=HZ: the variant's own attitude-match rate, over the study's
+  EXPECT_FALSE(m.att_rate_hz.has_value());
+  EXPECT_EQ(variant_spec("vatt30+att_rate_hz=100").att_rate_hz, 100.0);
+  for (const char* bad : {"vatt+att_rate_hz=0", "vatt+att_rate_hz=-5", "vatt+att_rate_hz=fast",
+                          "vatt+att_rate_hz=", "vatt+att_rate_hz=20x", "vatt+att_rate_hz=nan"})
+    EXPECT_NE(tadds::test::error_of([bad] { variant_spec(bad); }).find("att_rate_hz"), std::string::npos) << bad;
 }

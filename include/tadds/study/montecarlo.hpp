@@ -40,10 +40,14 @@ struct VariantSpec {
   std::optional<config::VibrationStates>
       vibration_states;  ///< a vibration mode as states (default: the installation's)
   std::optional<config::VibrationSource> vibration_source;  ///< what the vibration is (default: the installation's)
+  /// Attitude-match rate [Hz] (filter.att_rate_hz; default: the study's, MonteCarloConfig::settings)
+  std::optional<double> att_rate_hz;
 };
-/// "MODEL", then optionally "+denoise=off|on|auto", "+match_noise=installation|measured" and
-/// "+att_match=point|mean" (the installation's filter.model, filter.denoise, filter.match_noise and
-/// filter.att_match; the options --variant, --denoise, --match-noise and --att-match of `tadds align`). Throws
+/// "MODEL", then optionally "+denoise=off|on|auto", "+match_noise=installation|measured",
+/// "+att_match=point|mean", "+vibration_states=off|on|measured", "+vibration_source=..." and
+/// "+att_rate_hz=HZ" (the installation's filter.model, filter.denoise, filter.match_noise,
+/// filter.att_match, filter.vibration_states, filter.vibration_source and filter.att_rate_hz; the
+/// options --variant, --denoise, --match-noise, --att-match, ... and --att-rate of `tadds align`). Throws
 /// tadds::Error listing the model names for an unknown one, or naming the bad setting.
 VariantSpec variant_spec(const std::string& name);
 
