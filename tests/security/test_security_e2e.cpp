@@ -142,6 +142,11 @@ SecuredRun secured_run_unless_stalled(const std::string& tag,
   return r;
 }
 
+/// The aligner finished without a single IMU sample: the genuine simu-1's handshake stalled.
+bool no_imu_taken(const std::string& align_log) {
+  return has(align_log, "publishers done") && has(align_log, ", 0 IMU and ");
+}
+
 }  // namespace
 
 TEST(SecureRun, EqualsTheUnsecuredRunTo1e9) {
@@ -167,13 +172,16 @@ TEST(SecureRun, EqualsTheUnsecuredRunTo1e9) {
 }
 
 TEST(SecureIntruders, UnsecuredParticipantsDiscoverNothingAndReadNothing) {
-  const auto r = secured_run_with("unsecured", [](const SecuredRun& s) {
-    return std::vector<Intruder>{
-        // On the alignment topic: the fake MINS (navigation) is unsecured too and would match a reader of it.
-        {"echo",
-         "echo " + s.topics.alignment + " --count 1 --timeout 20 --qos-participant tadds.participant.loopback_udp"},
-        {"fake_mins", "mins --speed 8 --qos-participant tadds.participant.loopback_udp"}};
-  });
+  const auto r = secured_run_unless_stalled(
+      "unsecured",
+      [](const SecuredRun& s) {
+        return std::vector<Intruder>{
+            // On the alignment topic: the fake MINS (navigation) is unsecured too and would match a reader of it.
+            {"echo",
+             "echo " + s.topics.alignment + " --count 1 --timeout 20 --qos-participant tadds.participant.loopback_udp"},
+            {"fake_mins", "mins --speed 8 --qos-participant tadds.participant.loopback_udp"}};
+      },
+      no_imu_taken, "simu-1");
   ASSERT_EQ(r.rc, 0) << r.out << r.align_log;
   expect_same_alignment(r.dir / "run" / "align_1.csv", offline_reference(r.dir));
   // The reader got no sample and matched no writer; the fake MINS matched no reader.
@@ -223,19 +231,24 @@ TEST(SecureIntruders, SelfSignedIdentityIsRejectedAndBadFilesRefusedAtStart) {
 }
 
 TEST(SecureIntruders, IdentitiesPublishingWhatTheirPermissionsDoNotGrantAreDenied) {
-  const auto r = secured_run_with("wrong_topic", [](const SecuredRun& s) {
-    const std::string pki = s.pki.string(), lenient = s.intruders.string() + "/lenient";
-    const std::string udp = " --qos-participant tadds.participant.secure_udp";
-    const std::string reliable_imu = " --qos-imu-writer tadds.imu.reliable.writer";  // as the run's reader
-    return std::vector<Intruder>{
-        // Stock Fast DDS refuses the writer in the intruder's own process...
-        {"simu_as_mins", "mins --security " + pki + " --identity simu-1"},
-        {"monitor_as_simu", "simu --sensor-id 1 --security " + pki + " --identity monitor"},
-        // ... and one that skips its own checks (a lenient local governance) is denied by the aligner.
-        {"simu_as_mins_lenient", "mins --speed 8 --security " + lenient + " --identity simu-1" + udp},
-        {"monitor_as_simu_lenient",
-         "simu --speed 8 --sensor-id 1 --security " + lenient + " --identity monitor" + udp + reliable_imu}};
-  });
+  // The lenient intruder holds simu-1's identity too, so the genuine simu-1's stalled handshake
+  // shows as an aligner that took no IMU sample at all (the run then has no alignment to compare).
+  const auto r = secured_run_unless_stalled(
+      "wrong_topic",
+      [](const SecuredRun& s) {
+        const std::string pki = s.pki.string(), lenient = s.intruders.string() + "/lenient";
+        const std::string udp = " --qos-participant tadds.participant.secure_udp";
+        const std::string reliable_imu = " --qos-imu-writer tadds.imu.reliable.writer";  // as the run's reader
+        return std::vector<Intruder>{
+            // Stock Fast DDS refuses the writer in the intruder's own process...
+            {"simu_as_mins", "mins --security " + pki + " --identity simu-1"},
+            {"monitor_as_simu", "simu --sensor-id 1 --security " + pki + " --identity monitor"},
+            // ... and one that skips its own checks (a lenient local governance) is denied by the aligner.
+            {"simu_as_mins_lenient", "mins --speed 8 --security " + lenient + " --identity simu-1" + udp},
+            {"monitor_as_simu_lenient",
+             "simu --speed 8 --sensor-id 1 --security " + lenient + " --identity monitor" + udp + reliable_imu}};
+      },
+      no_imu_taken, "simu-1");
   ASSERT_EQ(r.rc, 0) << r.out << r.align_log;
   expect_same_alignment(r.dir / "run" / "align_1.csv", offline_reference(r.dir));
   const auto& t = r.topics;
