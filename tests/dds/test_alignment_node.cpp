@@ -243,8 +243,18 @@ void wait_all_taken(dds::AlignmentNode& n, std::uint64_t imu, std::uint64_t nav)
 /// for, not slept past.
 void wait_delivered(dds::AlignmentNode& n, const Sent& s, double imu_fraction) {
   const auto want = static_cast<std::uint64_t>(imu_fraction * static_cast<double>(s.imu));
-  ASSERT_TRUE(wait_until([&] { return n.counters().imu_received >= want; }, 30s))
-      << "taken imu " << n.counters().imu_received << " of " << s.imu << " sent";
+  // Gives up once nothing more has arrived for 3 s: what is lost is lost, no need to wait 30 s.
+  std::uint64_t seen = 0;
+  auto moved = std::chrono::steady_clock::now();
+  ASSERT_TRUE(wait_until(
+      [&] {
+        const auto now = std::chrono::steady_clock::now();
+        const std::uint64_t got = n.counters().imu_received;
+        if (got != seen) seen = got, moved = now;
+        return got >= want || now - moved > 3s;
+      },
+      30s));
+  ASSERT_GE(n.counters().imu_received, want) << "taken imu " << n.counters().imu_received << " of " << s.imu << " sent";
   ASSERT_TRUE(n.wait_idle(10s));
 }
 
@@ -588,7 +598,7 @@ TEST(AlignmentNode, BestEffortWithDroppedSamplesConvergesAndReportsGaps) {
   Sent sent;
   PublishPlan plan;
   plan.sent = &sent;
-  plan.speed = 20.0;  // as in DefaultImuProfileDeadlineIsKeptByTheNode: no loss beyond the dropped ones
+  plan.speed = 10.0;  // as in DefaultImuProfileDeadlineIsKeptByTheNode: no loss beyond the dropped ones
   plan.skip_imu = [&](std::uint32_t, const core::ImuIncrement& m) {
     // Once, the link stalls for 60 ms of wall time (stamps continue): the 15 ms deadline is missed.
     if (m.stamp_ns == s_to_ns(50.0)) std::this_thread::sleep_for(60ms);
@@ -631,9 +641,10 @@ TEST(AlignmentNode, DefaultImuProfileDeadlineIsKeptByTheNode) {
   Sent sent;
   PublishPlan plan;
   plan.sent = &sent;
-  // 0.25 ms of wall time between SIMU samples (the deadline is 3 x dt_s = 15 ms): slow enough that a
-  // reader thread held off for 60 ms on a loaded 2-core machine loses nothing of its 256-sample history.
-  plan.speed = 20.0;
+  // 0.5 ms of wall time between SIMU samples (the deadline is 3 x dt_s = 15 ms): slow enough that a
+  // reader thread held off for 120 ms on a loaded 2-core machine loses nothing of its 256-sample
+  // history (at 0.25 ms a hold-off of about 125 ms during a full CI run lost 1.3 %).
+  plan.speed = 10.0;
   plan.skip_imu = [&](std::uint32_t, const core::ImuIncrement& m) {
     if (m.stamp_ns == s_to_ns(50.0)) std::this_thread::sleep_for(60ms);  // the link stalls once
     return false;
