@@ -87,7 +87,7 @@ void write_table5(const MonteCarloResult& r, const std::string& path) {
   io::CsvWriter w(path, cols, comments);
   for (std::size_t v = 0; v < r.runs.size(); ++v) {
     for (double t : table_times(r)) {
-      const std::size_t k = study::index_at(r, t);
+      const std::size_t k = study::index_at(r, v, t);
       int qi = 0;
       for (Quantity q : {Quantity::kPhi, Quantity::kZeta, Quantity::kZetaStat}) {
         const AxisStats s = study::stats_at(r, v, q, k);
@@ -192,7 +192,7 @@ std::string summary_markdown(const MonteCarloResult& r, double wall_s, const McO
   s += "| variant | t [s] | mean N | mean E | mean D | RMS N | RMS E | RMS D | sigma N | sigma E | sigma D |\n";
   s += "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   const auto row = [&](std::size_t v, Quantity q, double t) {
-    const std::size_t k = study::index_at(r, t);
+    const std::size_t k = study::index_at(r, v, t);
     const AxisStats a = study::stats_at(r, v, q, k);
     std::string line = fmt::format("| {} | {:.0f} ", r.config.variants[v].name, r.runs[v][0].t_s[k]);
     for (const Eigen::Vector3d* x : {&a.mean, &a.rms, &a.sigma}) {
@@ -219,7 +219,7 @@ std::string summary_markdown(const MonteCarloResult& r, double wall_s, const McO
   s += "| variant | t [s] | x | y | z |\n|---|---:|---:|---:|---:|\n";
   for (std::size_t v = 0; v < r.runs.size(); ++v) {
     for (double t : table_times(r)) {
-      const std::size_t k = study::index_at(r, t);
+      const std::size_t k = study::index_at(r, v, t);
       const AxisStats g = study::stats_at(r, v, Quantity::kGyroBias, k);
       s += fmt::format("| {} | {:.0f} ", r.config.variants[v].name, r.runs[v][0].t_s[k]);
       for (int i = 0; i < 3; ++i) {

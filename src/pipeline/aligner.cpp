@@ -494,17 +494,22 @@ struct Aligner::Impl {
     pending.insert(pending.end(), den_out.begin(), den_out.end());
   }
 
-  void flush_denoiser() {
+  // A segment ends (the end of the stream, or a gap too long to bridge) with samples still inside
+  // the cascade's look-ahead. Their output needs samples that never came: the batch transform's
+  // mirrored right boundary would invent them, and under strong vibration the error of those last
+  // outputs is many times the filter's σ. So they are not used: the segment's last estimate is at
+  // the last sample whose look-ahead arrived, denoise_delay_s before the newest input.
+  void end_denoiser_segment(const char* at) {
     if (!den) return;
-    den_out.clear();
-    try {
-      den->flush(den_out);
-    } catch (const Error& e) {
-      log(LogLevel::kWarn, "sensor " + std::to_string(cfg.sensor_id) + ": denoiser segment too short to flush (" +
-                               e.what() + "); its samples are dropped");
-      den->reset();
+    const std::size_t left = den->segment_samples() - den->segment_emitted();
+    if (left > 0) {
+      log(LogLevel::kInfo,
+          fmt::format("sensor {}: the last {} SIMU samples ({:.3f} s) before {} stay in the "
+                      "denoiser's look-ahead (their output needs later samples): not used",
+                      cfg.sensor_id, left,
+                      static_cast<double>(left) * den->delay_s() / static_cast<double>(den->delay_samples()), at));
     }
-    take_denoised();
+    den->reset();
     raw_in_denoiser.clear();  // a new segment: the high-pass starts again
     removed_b_rad.setZero();
     kept_slow_started = false;
@@ -512,7 +517,7 @@ struct Aligner::Impl {
 
   void restart() {
     decide_if_probing();
-    flush_denoiser();
+    end_denoiser_segment("the gap");
     process_pending(true);
     engine->initialized = false;
     at_last_update.reset();
@@ -746,7 +751,7 @@ struct Aligner::Impl {
 
   void finish() {
     decide_if_probing();
-    flush_denoiser();
+    end_denoiser_segment("the end of the stream");
     process_pending(true);
     // The final estimate is the one right after the last measurement update, unless one delivered
     // is as late already: a stream ending between updates (its last samples lost, or just the

@@ -1,5 +1,7 @@
 #include "tadds/study/montecarlo.hpp"
 
+#include <fmt/format.h>
+
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <atomic>
@@ -282,6 +284,10 @@ AxisStats stats_at(const MonteCarloResult& r, std::size_t variant, Quantity q, s
   const auto& runs = r.runs.at(variant);
   const double n = static_cast<double>(runs.size());
   for (const RunSeries& s : runs) {
+    if (k >= s.t_s.size()) {
+      throw Error(fmt::format("variant {} ({}): evaluation instant {} asked, a run has {} (it ended earlier)", variant,
+                              r.config.variants.at(variant).name, k, s.t_s.size()));
+    }
     const Eigen::Vector3d& e = pick_err(s, q).at(k);
     st.mean += e / n;
     st.rms += e.cwiseAbs2() / n;
@@ -304,7 +310,11 @@ NeesStats nees_at(const MonteCarloResult& r, std::size_t variant, std::size_t k)
 }
 
 std::size_t index_at(const MonteCarloResult& r, double t_s) {
-  const auto& t = r.runs.at(0).at(0).t_s;
+  return index_at(r, 0, t_s);
+}
+
+std::size_t index_at(const MonteCarloResult& r, std::size_t variant, double t_s) {
+  const auto& t = r.runs.at(variant).at(0).t_s;
   std::size_t best = 0;
   for (std::size_t k = 0; k < t.size(); ++k) {
     if (std::fabs(t[k] - t_s) < std::fabs(t[best] - t_s)) best = k;

@@ -98,6 +98,30 @@ TEST(DenoiseAuto, OffWhereTheDisturbanceIsInsideThePassbandAndTheEstimatesOfOff)
   }
 }
 
+TEST(DenoiseAuto, ADenoisedRecordEndsOnItsLastFullyDenoisedSample) {
+  // The cascade's output for the last 2.3 s of a record needs samples that never come; the batch
+  // transform's mirrored boundary used to stand in for them, and at 20× band noise above the
+  // edges the last state's φ and total ζ were 5–15× their error at 90 s (RMS/σ up to 20). The
+  // record now ends with the last sample whose look-ahead arrived: as accurate as at 90 s.
+  const std::string v =
+      "vatt30+match_noise=measured+vibration_states=measured+att_rate_hz=100+vibration_source=sensor+denoise=on";
+  const Cell cell = run_cell(sensor_cell(true, 20.0, false, 2.0), {"vatt", v}, 6);
+  const std::size_t end = cell.r.runs[1][0].t_s.size() - 1, at90 = index_at(cell.r, 1, 90.0);
+  EXPECT_NEAR(cell.r.runs[1][0].t_s[end], cell.r.runs[0][0].t_s.back() - 2.325, 1.0);  // 1 s evaluation grid
+  EXPECT_EQ(index_at(cell.r, 1, 96.0), end);
+  for (Quantity q : {Quantity::kPhi, Quantity::kZeta, Quantity::kZetaStat}) {
+    const AxisStats last = stats_at(cell.r, 1, q, end), mid = stats_at(cell.r, 1, q, at90);
+    EXPECT_LT(last.rms.norm(), 1.5 * mid.rms.norm()) << static_cast<int>(q);
+    for (int a = 0; a < 3; ++a) EXPECT_LT(last.rms[a] / last.sigma[a], 2.0) << static_cast<int>(q) << " axis " << a;
+  }
+  for (std::size_t i = 0; i < 6; ++i) {
+    const pipeline::AlignmentEstimate& e = cell.r.runs[1][i].final_estimate;
+    const double behind_s = core::ns_to_s(cell.r.runs[0][i].final_estimate.stamp_ns - e.stamp_ns);
+    EXPECT_GT(behind_s, e.denoise_delay_s - 1e-9) << i;
+    EXPECT_LT(behind_s, e.denoise_delay_s + 0.1) << i;  // the last update before it
+  }
+}
+
 TEST(MatchNoise, MeasuredMakesTheBoresightSigmaHonestWhereTheInstallationHasNoVibration) {
   // the rigid wing's installation states no vibration; its SIMU outputs carry 2× the default's
   // below the cascade's edges (the map at 90 s: RMS/σ 5.6–6.2 with the installation's R, 0.7–1.0 measured)

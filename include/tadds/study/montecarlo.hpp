@@ -115,7 +115,10 @@ struct NeesStats {
   int dof = 0;
 };
 NeesStats nees_at(const MonteCarloResult& r, std::size_t variant, std::size_t k);
-/// Index of the evaluation instant closest to t_s.
+/// Index of the evaluation instant closest to t_s. Every variant is evaluated on the same grid
+/// from the same start, but one with denoising ends its look-ahead earlier; the first form is the
+/// first variant's grid, the second that variant's own (use it for the end of the record).
 std::size_t index_at(const MonteCarloResult& r, double t_s);
+std::size_t index_at(const MonteCarloResult& r, std::size_t variant, double t_s);
 
 }  // namespace tadds::study
