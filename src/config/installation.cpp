@@ -207,6 +207,11 @@ void validate_filter(const FilterSettings& f, double rate_hz, const std::string&
 
 }  // namespace
 
+void check_filter_settings(const StationSpec& s) {
+  validate_filter(s.filter, s.rate_hz, "filter");
+  check_vibration_states(s);
+}
+
 void check_vibration_states(const StationSpec& s) {
   const VibrationStates v = s.filter.vibration_states;
   if (v == VibrationStates::kOff && s.filter.vibration_source == VibrationSource::kSensor &&

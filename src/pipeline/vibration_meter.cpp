@@ -130,7 +130,8 @@ std::array<VibrationMeter::Mode, 3> VibrationMeter::angular_modes() const {
     double td = tp;
     if (cfg_.bandpass_modes) {
       // the band-pass form peaks at τ_p = T_d (1 − ξ/π) with ρ(τ_p) = e^{−ξω τ_p} (both to
-      // < 0.1 % up to ξ = 0.2): λ = 2πξ (1 − ξ/π)/√(1 − ξ²), a fixed point that converges in a few
+      // < 0.1 % up to ξ = 0.2): λ = 2πξ (1 − ξ/π)/√(1 − ξ²), solved as a fixed point; the map is a
+      // contraction by about ξ/π, so 8 steps leave < 1e-9 of ξ up to ξ = 0.2
       for (int it = 0; it < 8; ++it)
         xi = lambda * std::sqrt(1.0 - xi * xi) / (2.0 * units::kPi * (1.0 - xi / units::kPi));
       td = tp / (1.0 - xi / units::kPi);

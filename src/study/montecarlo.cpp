@@ -187,6 +187,14 @@ MonteCarloResult run_monte_carlo(const MonteCarloConfig& cfg) {
   }
   if (!(cfg.eval_rate_hz > 0.0)) throw Error("monte carlo: eval_rate_hz must be > 0");
   cfg.scenario.validate();
+  for (const VariantSpec& v : cfg.variants) {  // a variant's settings over the installation's, checked as its file is
+    try {
+      config::check_filter_settings(station_of(cfg, v));
+    } catch (const Error& e) {
+      throw Error(
+          fmt::format("monte carlo: variant '{}' on {}: {}", v.name, cfg.scenario.installation.source, e.what()));
+    }
+  }
   MonteCarloResult res;
   res.config = cfg;
   res.duration_s = cfg.scenario.flight.duration_s();

@@ -293,4 +293,14 @@ TEST(MonteCarlo, BadConfigurationIsAnError) {
   for (const char* bad : {"vatt+att_rate_hz=0", "vatt+att_rate_hz=-5", "vatt+att_rate_hz=fast",
                           "vatt+att_rate_hz=", "vatt+att_rate_hz=20x", "vatt+att_rate_hz=nan"})
     EXPECT_NE(tadds::test::error_of([bad] { variant_spec(bad); }).find("att_rate_hz"), std::string::npos) << bad;
+  // a variant's settings are checked against the station as the installation file's are: the
+  // default scenario's SIMU runs at 200 Hz
+  c.station = 0;
+  c.runs = 1;
+  c.variants = {variant_spec("vatt"), variant_spec("vatt30+att_rate_hz=400")};
+  const std::string e = tadds::test::error_of([&] { run_monte_carlo(c); });
+  EXPECT_NE(e.find("variant 'vatt30+att_rate_hz=400'"), std::string::npos) << e;
+  EXPECT_NE(e.find("filter.att_rate_hz = 400 must be in [0, 200]"), std::string::npos) << e;
+  c.variants = {variant_spec("vatt+vibration_states=measured")};
+  EXPECT_NE(tadds::test::error_of([&] { run_monte_carlo(c); }).find("vibration_states"), std::string::npos);
 }

@@ -148,6 +148,11 @@ struct StationSpec {
 /// tadds::Error saying which is missing (no-op when off).
 void check_vibration_states(const StationSpec& s);
 
+/// The checks the installation file's loader makes on a station's `filter` settings (ranges
+/// against the SIMU rate, then check_vibration_states), for a station put together in code;
+/// throws tadds::Error naming the key, its value and its range.
+void check_filter_settings(const StationSpec& s);
+
 /// The master INS: which NavSolution source to follow and how accurate its output is.
 struct MinsSpec {
   std::optional<std::uint32_t> source_id;  ///< NavSolution source_id (nullopt: the first seen)
