@@ -152,6 +152,8 @@ def main():
     ap.add_argument("--declare", action="store_true",
                     help="the installation states each cell's motion modes (rigid wing, motion kind only): the "
                          "filter then knows the cell's vibration, as after a ground vibration test")
+    ap.add_argument("--report-only", action="store_true",
+                    help="write map.csv and map.md from the cells' results already in DIR (same variants), run nothing")
     a = ap.parse_args()
     if a.declare and (a.wings != "rigid" or a.kinds != "motion"):
         sys.exit("regime-map: --declare needs --wings rigid --kinds motion (a stated mode of motion)")
@@ -181,9 +183,16 @@ def main():
         run_as = ",".join(best_variant(k, w) + v[4:] if v.split("+")[0] == "best" else v for v in variants)
         cmd = [a.tadds, "--log-level", "warn", "montecarlo", "--scenario", sc, "--runs", str(a.runs), "--variants",
                run_as, "--no-plots", "--out", os.path.join(d, "mc")] + a.extra.split()
-        r = subprocess.run(cmd, capture_output=True, text=True)
-        if r.returncode != 0:
-            sys.exit(f"regime-map: cell {name} failed ({' '.join(cmd)}):\n{r.stderr}")
+        table = os.path.join(d, "mc", "table5.csv")
+        if a.report_only:
+            with open(table) as f:
+                ran = [line.split(" = ", 1)[1].strip() for line in f if line.startswith("# variant ")]
+            if ran != run_as.split(","):
+                sys.exit(f"regime-map: {table} has the variants {','.join(ran)}, not {run_as}")
+        else:
+            r = subprocess.run(cmd, capture_output=True, text=True)
+            if r.returncode != 0:
+                sys.exit(f"regime-map: cell {name} failed ({' '.join(cmd)}):\n{r.stderr}")
         results[(k, b, m, w)] = read_table5(os.path.join(d, "mc", "table5.csv"), variants)
         print(f"regime-map: {name} done ({time.monotonic() - t0:.0f} s)", file=sys.stderr)
 
@@ -273,11 +282,20 @@ def main():
     cell = next((c for c in results if "_".join([c[0], c[1], f"{c[2]}x", c[3]]) == a.table5), None)
     if cell:
         res = results[cell]
-        times = sorted({t for (_, q, t) in res if q == "phi"})
+        # the paper's instants, then each variant's last state (a denoised one ends its look-ahead earlier)
+        own = {v: sorted(t for (w, q, t) in res if w == v and q == "phi") for v in variants}
+        ends = {v: own[v][-1] for v in variants}
+        times = sorted(set.intersection(*(set(own[v]) for v in variants)) - set(ends.values()))
+        same_end = len(set(ends.values())) == 1
+        end_label = f"{ends[variants[0]]:g} s" if same_end else "end [s]"
         md += ["", f"Table 5 in the cell {a.table5}: φ RMS over the runs [arcmin], north / east / down", "",
-               "| variant | " + " | ".join(f"{t:g} s" for t in times) + " |", "|" + " --- |" * (len(times) + 1)]
+               "| variant | " + " | ".join(f"{t:g} s" for t in times) + f" | {end_label} |",
+               "|" + " --- |" * (len(times) + 2)]
         for v in variants:
-            md.append(f"| {v} | " + " | ".join("{:.2f} / {:.2f} / {:.2f}".format(*res[(v, "phi", t)][0]) for t in times) + " |")
+            cols = ["{:.2f} / {:.2f} / {:.2f}".format(*res[(v, "phi", t)][0]) for t in times]
+            last = "{:.2f} / {:.2f} / {:.2f}".format(*res[(v, "phi", ends[v])][0])
+            cols.append(last if same_end else f"{last} ({ends[v]:g})")
+            md.append(f"| {v} | " + " | ".join(cols) + " |")
     with open(os.path.join(a.out, "map.md"), "w") as f:
         f.write("\n".join(md) + "\n")
     print("\n".join(md))
