@@ -3,6 +3,8 @@
 // stamps (real time, --speed X, or --speed max).
 #include <spdlog/spdlog.h>
 
+#include <memory>
+
 #include "commands.hpp"
 #include "dds_options.hpp"
 #include "dds_security.hpp"
@@ -22,6 +24,13 @@ struct MinsOptions {
   std::uint32_t source_id = 1;
 };
 
+/// The MINS writer behind the interface publish_stream expects, whichever participant it is on now.
+struct MinsSlot {
+  std::unique_ptr<dds::MinsPublisher>& pub;
+  auto& writer() { return pub->writer(); }
+  bool publish(const core::NavSample& s) { return pub->publish(s); }
+};
+
 int run_mins(const MinsOptions& o) {
   std::optional<io::NavCsvReader> in;
   std::vector<core::NavSample> sim;
@@ -36,9 +45,17 @@ int run_mins(const MinsOptions& o) {
   PublishOptions popt = o.pub;
   popt.no_match_hint = no_match_hint(qos, dopt, dopt.profiles.participant);
   spdlog::info("mins: {}", qos.discovery_text(dopt.profiles.participant));
-  dds::Participant p(qos, dopt.profiles.participant, dopt.domain, log_security_events("mins"));
-  dds::MinsPublisher pub(p, o.dds.topics.nav, o.dds.profiles.nav_writer, o.source_id,
-                         [](const dds::EndpointEvent& e) { spdlog::info("{}", e.message); });
+  std::unique_ptr<dds::Participant> p;
+  std::unique_ptr<dds::MinsPublisher> writer;
+  const auto join = [&] {
+    writer.reset();  // the writer before its participant
+    p.reset();
+    p = std::make_unique<dds::Participant>(qos, dopt.profiles.participant, dopt.domain, log_security_events("mins"));
+    writer = std::make_unique<dds::MinsPublisher>(*p, o.dds.topics.nav, o.dds.profiles.nav_writer, o.source_id,
+                                                  [](const dds::EndpointEvent& e) { spdlog::info("{}", e.message); });
+  };
+  join();
+  MinsSlot pub{writer};
   spdlog::info("mins: source {} -> '{}' from {} (profile {}, speed {})", o.source_id, o.dds.topics.nav,
                o.replay.empty() ? "scenario " + (o.scenario.path.empty() ? "built-in" : o.scenario.path) : o.replay,
                o.dds.profiles.nav_writer, o.pub.speed);
@@ -49,7 +66,7 @@ int run_mins(const MinsOptions& o) {
         if (k < sim.size()) return sim[k++];
         return std::nullopt;
       },
-      [](const core::NavSample& s) { return s.stamp_ns; });
+      [](const core::NavSample& s) { return s.stamp_ns; }, p->secure() ? std::function<void()>(join) : nullptr);
   return r.failed == 0 ? 0 : 1;
 }
 

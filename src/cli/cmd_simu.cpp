@@ -44,6 +44,10 @@ class SimuSet {
     return ok;
   }
   const std::map<std::uint32_t, dds::SimuPublisher*>& by_id() const { return by_id_; }
+  void clear() {
+    by_id_.clear();
+    pubs_.clear();
+  }
   void add(std::unique_ptr<dds::SimuPublisher> p) {
     by_id_[p->sensor_id()] = p.get();
     pubs_.push_back(std::move(p));
@@ -74,12 +78,18 @@ int run_simu(const SimuOptions& o) {
   PublishOptions popt = o.pub;
   popt.no_match_hint = no_match_hint(qos, dopt, dopt.profiles.participant);
   spdlog::info("simu: {}", qos.discovery_text(dopt.profiles.participant));
-  dds::Participant p(qos, dopt.profiles.participant, dopt.domain, log_security_events("simu"));
+  std::unique_ptr<dds::Participant> p;
   SimuSet set;
-  for (std::uint32_t id : ids) {
-    set.add(std::make_unique<dds::SimuPublisher>(p, o.dds.topics.imu, o.dds.profiles.imu_writer, id,
-                                                 [](const dds::EndpointEvent& e) { spdlog::info("{}", e.message); }));
-  }
+  const auto join = [&] {
+    set.clear();  // the writers before their participant
+    p.reset();
+    p = std::make_unique<dds::Participant>(qos, dopt.profiles.participant, dopt.domain, log_security_events("simu"));
+    for (std::uint32_t id : ids) {
+      set.add(std::make_unique<dds::SimuPublisher>(*p, o.dds.topics.imu, o.dds.profiles.imu_writer, id,
+                                                   [](const dds::EndpointEvent& e) { spdlog::info("{}", e.message); }));
+    }
+  };
+  join();
   std::string idtext, topics;
   for (std::uint32_t id : ids) idtext += (idtext.empty() ? "" : ",") + std::to_string(id);
   for (const auto& [id, pub] : set.by_id())
@@ -100,7 +110,7 @@ int run_simu(const SimuOptions& o) {
         if (k < sim.size()) return sim[k++];
         return std::nullopt;
       },
-      [](const TaggedImu& s) { return s.s.stamp_ns; });
+      [](const TaggedImu& s) { return s.s.stamp_ns; }, p->secure() ? std::function<void()>(join) : nullptr);
   return r.failed == 0 ? 0 : 1;
 }
 

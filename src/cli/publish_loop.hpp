@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <random>
 
@@ -39,16 +40,45 @@ struct PublishReport {
   double max_late_s = 0.0;
 };
 
+/// A secure participant whose readers have not matched this long after it joined is replaced by
+/// a new one (a new GUID, so new handshakes), at most kMaxRejoins times: Fast DDS 2.9.1 can leave
+/// the authentication handshake of a pair of participants stalled for good, with no error on
+/// either side (docs/security.md). Secure handshakes take 1–3 s on a loaded 2-core machine.
+inline constexpr std::chrono::milliseconds kRejoinAfter{4000};
+inline constexpr int kMaxRejoins = 2;
+
+/// Waits up to o.wait_timeout_s for o.wait_readers matched readers; `rejoin` (secure participants
+/// only, may be empty) replaces the participant and its writers when they have not matched within
+/// kRejoinAfter. False when the whole timeout passed.
+template <class Publisher>
+bool wait_for_readers(Publisher& pub, const PublishOptions& o, const std::string& what,
+                      const std::function<void()>& rejoin) {
+  using clock = std::chrono::steady_clock;
+  const auto deadline = clock::now() + std::chrono::milliseconds(static_cast<long>(o.wait_timeout_s * 1000));
+  for (int joins = 0;; ++joins) {
+    const bool may_rejoin = rejoin && joins < kMaxRejoins;
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - clock::now());
+    if (left.count() <= 0) return false;
+    if (pub.writer().wait_for_readers(o.wait_readers, may_rejoin ? std::min(left, kRejoinAfter) : left)) return true;
+    if (!may_rejoin || clock::now() >= deadline) return false;
+    spdlog::warn(
+        "{}: {} reader(s) not matched {:.0f} s after this secure participant joined (Fast DDS 2.9.1 can leave a "
+        "DDS-Security handshake stalled for good): joining again with a new participant ({} of {})",
+        what, o.wait_readers, std::chrono::duration<double>(kRejoinAfter).count(), joins + 1, kMaxRejoins);
+    rejoin();
+  }
+}
+
 /// `next()` yields std::optional<Sample>; `publisher.publish(sample)` returns false on failure;
-/// `stamp(sample)` gives its TimeNs.
+/// `stamp(sample)` gives its TimeNs. `rejoin`: see wait_for_readers.
 template <class Publisher, class Next, class Stamp>
-PublishReport publish_stream(Publisher& pub, const PublishOptions& o, const std::string& what, Next next, Stamp stamp) {
+PublishReport publish_stream(Publisher& pub, const PublishOptions& o, const std::string& what, Next next, Stamp stamp,
+                             const std::function<void()>& rejoin = {}) {
   PublishReport r;
   install_stop_signals();
   if (o.wait_readers > 0) {
     spdlog::info("{}: waiting for {} reader(s)", what, o.wait_readers);
-    if (!pub.writer().wait_for_readers(o.wait_readers,
-                                       std::chrono::milliseconds(static_cast<long>(o.wait_timeout_s * 1000))))
+    if (!wait_for_readers(pub, o, what, rejoin))
       throw Error(fmt::format("{}: {} reader(s) did not match within {} s{}{}", what, o.wait_readers, o.wait_timeout_s,
                               o.no_match_hint.empty() ? "" : "; ", o.no_match_hint));
   }

@@ -303,6 +303,32 @@ TEST(SecureIntruders, ASimuIdentityCannotPublishAnotherStationsSensor) {
   EXPECT_TRUE(has(r.align_log, "publisher restarts 0")) << r.align_log;
 }
 
+TEST(SecurePublishers, ASecurePublisherWhoseReaderNeverMatchesJoinsAgainWithANewParticipant) {
+  // The reader comes up only after the publisher's first 4 s: the SIMU's participant joins again
+  // (as after a stalled handshake, which Fast DDS 2.9.1 never restarts) and its samples arrive.
+  // With no reader at all it gives up after two new participants, at its --wait-timeout.
+  const fs::path d = tadds::test::tmp_dir("sec_pub_rejoin");
+  const SecTopics t = tadds::test::sec_topics();
+  tadds::test::make_pki(d / "pki", t);
+  const std::string sec = " --security " + (d / "pki").string() + " --identity ";
+  {
+    Background simu("simu --speed 4 --wait-readers 1 --wait-timeout 30" + sec + "simu-1" + common(t),
+                    (d / "simu.log").string());
+    std::this_thread::sleep_for(std::chrono::milliseconds(5000));
+    Background echo("echo " + t.imu + " --count 20 --timeout 25" + sec + "monitor" + common(t),
+                    (d / "echo.log").string());
+    EXPECT_EQ(echo.wait(std::chrono::seconds(40)), 0) << read_text(d / "echo.log") << read_text(d / "simu.log");
+    simu.stop();
+    const std::string log = read_text(d / "simu.log");
+    EXPECT_TRUE(has(log, "joining again with a new participant (1 of 2)")) << log;
+  }
+  const auto r = tadds_cmd("mins --speed 4 --wait-readers 1 --wait-timeout 10" + sec + "mins" + common(t));
+  EXPECT_NE(r.rc, 0) << r.out;
+  EXPECT_TRUE(has(r.out, "(2 of 2)")) << r.out;
+  EXPECT_FALSE(has(r.out, "(3 of 2)")) << r.out;
+  EXPECT_TRUE(has(r.out, "1 reader(s) did not match within 10 s")) << r.out;
+}
+
 TEST(SecureLatency, TheSecureCasesRunBesideTheirPlainBaseline) {
   // The cost cases of docs/performance.md, short: every case answered, over its own protection.
   const fs::path d = tadds::test::tmp_dir("sec_latency");
