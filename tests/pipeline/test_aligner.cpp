@@ -357,6 +357,8 @@ TEST(Aligner, DenoisedSamplesKeepTheirTimeStamps) {
   std::vector<AlignmentEstimate> est;
   core::TimeNs newest_imu = 0;
   bool finishing = false;
+  std::string log;
+  a.set_log_callback([&](LogLevel, const std::string& m) { log += m + "\n"; });
   a.set_estimate_callback([&](const AlignmentEstimate& e) {
     est.push_back(e);
     // while streaming, an estimate is at least the denoiser's delay behind the newest input
@@ -385,6 +387,10 @@ TEST(Aligner, DenoisedSamplesKeepTheirTimeStamps) {
   EXPECT_LE(est.back().stamp_ns, s.imu[last_used].stamp_ns);
   EXPECT_GT(est.back().stamp_ns, s.imu[last_used].stamp_ns - core::s_to_ns(0.1));  // within a match interval
   EXPECT_EQ(a.counters().imu_accepted, s.imu.size());
+  EXPECT_NE(log.find("the last 465 SIMU samples (2.325 s) before the end of the stream stay in the denoiser's "
+                     "look-ahead"),
+            std::string::npos)
+      << log;
   EXPECT_EQ(a.state_model(), StateModel::kVAtt18);
   EXPECT_LT(phi_error(s, est.back()).norm(), arcmin(1.0));
 }
