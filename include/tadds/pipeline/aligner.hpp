@@ -7,7 +7,7 @@
 //   Aligner a(cfg);
 //   a.set_estimate_callback([](const AlignmentEstimate& e) { ... });   // optional
 //   a.push_nav(nav_sample);  a.push_imu(imu_sample);   // any interleaving, each stream in time order
-//   a.finish();                                         // end of input (offline): flush and process all
+//   a.finish();                                         // end of input (offline): process all
 //
 // Data path per SIMU sample: input checks (NaN, dt, status bits, time backwards, duplicates:
 // rejected and counted; gaps: counted, bridged by interpolated increments up to imu_max_fill_s,
@@ -208,9 +208,10 @@ class Aligner {
   /// or 1e6 m/s² over dt_s, IMU error status bits, duplicate, time backwards, time stamp beyond
   /// ±2^62 ns): counted in bad_samples, logged, nothing else changes.
   bool push_imu(const core::ImuIncrement& s);
-  /// End of input: flushes the denoiser, processes every pending sample (coasting where no MINS
-  /// data covers it) and delivers a final estimate: the one right after the last measurement
-  /// update, if no later one was delivered (a state between updates carries the σ grown since).
+  /// End of input: processes every pending sample (coasting where no MINS data covers it) and
+  /// delivers a final estimate: the one right after the last measurement update, if no later one
+  /// was delivered (a state between updates carries the σ grown since). Samples still inside the
+  /// denoiser's look-ahead are not used (their output needs samples that never came; logged).
   void finish();
   /// Restarts the alignment (filter, denoiser, pending data); counters and seq continue.
   void reset();
