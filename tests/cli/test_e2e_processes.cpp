@@ -106,12 +106,18 @@ TEST(EndToEnd, RecordedRunAlignedOfflineEqualsTheLiveStates) {
       ASSERT_NEAR(rec.get(i), it->second[i], 1e-9) << rec.columns()[i] << " at seq " << rec.get(seq_col);
     ++compared;
   }
-  EXPECT_GT(compared, 950u);  // 10 Hz over the 96 s flight
-  EXPECT_EQ(compared, by_seq.size());
   EXPECT_NE(live.out.find("started align"), std::string::npos);
-  // the recorder's summary: every stream, no gap
+  // The state profile keeps the latest state (KEEP_LAST 1): flat out on a loaded machine a reader
+  // may miss some, and the recorder says how many. Every state of the 96 s flight (10 Hz) is
+  // either recorded, equal to the offline one, or counted lost by the recorder.
   const std::string rec_log = tadds::test::slurp(d / "run" / "record.log");
   EXPECT_NE(rec_log.find("simu_1_imu.csv"), std::string::npos) << rec_log;
+  std::size_t lost = 0;
+  std::smatch m;
+  if (std::regex_search(rec_log, m, std::regex(R"(alignment[^']*': ([0-9]+) samples reported lost by the reader)")))
+    lost = std::stoul(m[1].str());
+  EXPECT_EQ(compared + lost, by_seq.size()) << rec_log;
+  EXPECT_GT(compared, 900u) << rec_log;
 }
 
 TEST(EndToEnd, RestartedAlignerResumesFromItsStateFiles) {
