@@ -14,7 +14,8 @@ The variant `best` stands, in each cell, for the setting that is consistent on t
 (docs/results.md, "The map with the vibration's source stated"): on the rigid wing
 vatt30+match_noise=measured+vibration_states=measured+att_rate_hz=100 (the mode as states, matched
 on every MINS solution so that the attitude match samples it 12 times a cycle), on the flexing wing
-vatt30+match_noise=measured+att_match=mean, each with the cell's kind stated as
+vatt30+match_noise=measured+att_match=auto (the point match at 20 Hz, or on every MINS solution
+where the data's vibration folds about 20 Hz), each with the cell's kind stated as
 +vibration_source=motion|sensor (what an integrator who knows whether the SIMU's resonance is its
 own states; the filter still learns nothing else of the cell). `best+KEY=VALUE` adds to it, e.g.
 best+denoise=on.
@@ -114,7 +115,7 @@ def scenario_text(kind, band, amp, wing, inst_path=None, mins_att_noise_arcsec=0
 def best_variant(kind, wing):
     """What `best` means in a cell (see the module comment)."""
     v = ("vatt30+match_noise=measured+vibration_states=measured+att_rate_hz=100" if wing == "rigid"
-         else "vatt30+match_noise=measured+att_match=mean")
+         else "vatt30+match_noise=measured+att_match=auto")
     return v + f"+vibration_source={kind}"
 
 

@@ -37,9 +37,10 @@ void add_align_config_options(CLI::App& sub, AlignOptions& o) {
                  "measured (the vibration the data shows, where it exceeds them; docs/filter.md)")
       ->check(CLI::IsMember({"installation", "measured"}));
   sub.add_option("--att-match", o.att_match,
-                 "attitude match for every station: point (the interval's last sample) or mean (the interval's "
-                 "mean: vibration at the match rate does not alias into it; docs/filter.md)")
-      ->check(CLI::IsMember({"point", "mean"}));
+                 "attitude match for every station: point (the interval's last sample), mean (the interval's "
+                 "mean: vibration at the match rate does not alias into it) or auto (point, at every MINS solution "
+                 "when the measured vibration folds about att_rate_hz; needs --match-noise measured; docs/filter.md)")
+      ->check(CLI::IsMember({"point", "mean", "auto"}));
   sub.add_option("--vibration-states", o.vibration_states,
                  "for every station: on carries its structure's first angular vibration mode as filter states "
                  "(vatt24/vatt30, a rigid structure, point matching; docs/filter.md) instead of as match noise; "
@@ -118,7 +119,7 @@ config::Installation installation_of(const AlignOptions& o) {
     if (o.model) f.model = *o.model;
     if (o.denoise) f.denoise = config::denoise_setting_from_string(*o.denoise);
     if (o.match_noise) f.match_noise_measured = *o.match_noise == "measured";
-    if (o.att_match) f.att_match_mean = *o.att_match == "mean";
+    if (o.att_match) f.att_match = config::att_match_from_string(*o.att_match);
     if (o.vibration_states) f.vibration_states = config::vibration_states_from_string(*o.vibration_states);
     if (o.vibration_source) f.vibration_source = config::vibration_source_from_string(*o.vibration_source);
     if (o.output_rate_hz) f.output_rate_hz = *o.output_rate_hz;

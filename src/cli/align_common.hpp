@@ -28,7 +28,7 @@ struct AlignOptions {
   std::optional<std::string> model;
   std::optional<std::string> denoise;           // off | on | auto
   std::optional<std::string> match_noise;       // installation | measured
-  std::optional<std::string> att_match;         // point | mean
+  std::optional<std::string> att_match;         // point | mean | auto
   std::optional<std::string> vibration_states;  // off | on | measured
   std::optional<std::string> vibration_source;  // unstated | motion | sensor
   std::optional<double> output_rate_hz, vel_rate_hz, att_rate_hz, propagation_step_s, mins_wait_s;

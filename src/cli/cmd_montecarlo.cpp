@@ -331,7 +331,7 @@ void register_montecarlo(CLI::App& app, Context& ctx) {
                   "options follow the model, joined by '+': +denoise=off|on|auto (the wavelet denoising apart from "
                   "the model, as filter.denoise in an installation, --denoise in align), "
                   "+match_noise=installation|measured (filter.match_noise, --match-noise), "
-                  "+att_match=point|mean (filter.att_match, --att-match), +vibration_states=off|on|measured "
+                  "+att_match=point|mean|auto (filter.att_match, --att-match), +vibration_states=off|on|measured "
                   "(filter.vibration_states, --vibration-states), +vibration_source=unstated|motion|sensor "
                   "(filter.vibration_source, --vibration-source) and +att_rate_hz=HZ (filter.att_rate_hz, "
                   "--att-rate; over --att-rate for that variant), e.g. vatt30+match_noise=measured")

@@ -55,7 +55,7 @@ struct RunOptions {
   std::optional<std::string> variant;      ///< filter model (default: the installation's)
   std::optional<std::string> denoise;      ///< off | on | auto (default: the installation's)
   std::optional<std::string> match_noise;  ///< installation | measured (default: the installation's)
-  std::optional<std::string> att_match;    ///< point | mean (default: the installation's)
+  std::optional<std::string> att_match;    ///< point | mean | auto (default: the installation's)
   std::string out_dir = "tadds-run";
   double mins_wait_s = 0.0;  ///< 0: max(1 s, speed / 2 s)
   bool reliable = false;
@@ -406,8 +406,8 @@ void register_run(CLI::App& app, Context& ctx) {
   sub->add_option("--match-noise", o->match_noise,
                   "R of the matches: installation or measured, as `tadds align --match-noise`")
       ->check(CLI::IsMember({"installation", "measured"}));
-  sub->add_option("--att-match", o->att_match, "attitude match: point or mean, as `tadds align --att-match`")
-      ->check(CLI::IsMember({"point", "mean"}));
+  sub->add_option("--att-match", o->att_match, "attitude match: point, mean or auto, as `tadds align --att-match`")
+      ->check(CLI::IsMember({"point", "mean", "auto"}));
   sub->add_option("--out", o->out_dir, "run directory (logs, states, truth, plots)")->capture_default_str();
   sub->add_option("--mins-wait", o->mins_wait_s, "alignment's wait for MINS data [s of SIMU time] (0: from --speed)")
       ->capture_default_str();

@@ -170,6 +170,25 @@ std::string to_string(VibrationSource v) {
   return "?";
 }
 
+std::string to_string(AttMatch m) {
+  switch (m) {
+    case AttMatch::kPoint:
+      return "point";
+    case AttMatch::kMean:
+      return "mean";
+    case AttMatch::kAuto:
+      return "auto";
+  }
+  return "?";
+}
+
+AttMatch att_match_from_string(const std::string& s) {
+  if (s == "point") return AttMatch::kPoint;
+  if (s == "mean") return AttMatch::kMean;
+  if (s == "auto") return AttMatch::kAuto;
+  throw Error(fmt::format("att_match '{}': one of point, mean, auto", s));
+}
+
 VibrationSource vibration_source_from_string(const std::string& s) {
   if (s == "unstated") return VibrationSource::kUnstated;
   if (s == "motion") return VibrationSource::kMotion;
@@ -210,6 +229,20 @@ void validate_filter(const FilterSettings& f, double rate_hz, const std::string&
 void check_filter_settings(const StationSpec& s) {
   validate_filter(s.filter, s.rate_hz, "filter");
   check_vibration_states(s);
+  check_att_match(s);
+}
+
+void check_att_match(const StationSpec& s) {
+  const FilterSettings& f = s.filter;
+  if (f.att_match != AttMatch::kAuto) return;
+  const auto no = [](const std::string& why) { throw Error("filter.att_match: auto needs " + why); };
+  if (!f.match_noise_measured) no("match_noise: measured (the vibration meter decides)");
+  const auto model = model_choice(f.model).model;
+  if (model != pipeline::StateModel::kVAtt21 && model != pipeline::StateModel::kVAtt24 &&
+      model != pipeline::StateModel::kVAtt30)
+    no(fmt::format("a model with a flexure state (vatt, vatt24, vatt30), not {}", f.model));
+  if (f.vibration_states != VibrationStates::kOff) no("vibration_states: off (a mode in states sets its own rate)");
+  if (!(f.att_rate_hz > 0.0)) no("an attitude match (att_rate_hz > 0)");
 }
 
 void check_vibration_states(const StationSpec& s) {
@@ -231,7 +264,9 @@ void check_vibration_states(const StationSpec& s) {
     no("an angular mode in structure.vibration.angular (the mode it carries)");
   if (v == VibrationStates::kMeasured && !s.filter.match_noise_measured)
     no("match_noise: measured (the vibration meter finds the mode)");
-  if (s.filter.att_match_mean) no("att_match: point (the interval mean's lag model is the flexure's)");
+  if (s.filter.att_match != AttMatch::kPoint)
+    no("att_match: point (the interval mean's lag model is the flexure's; a mode in states wants every MINS "
+       "solution, att_rate_hz)");
 }
 
 void Installation::validate() const {
@@ -298,6 +333,7 @@ void Installation::validate() const {
     }
     try {
       check_vibration_states(s);
+      check_att_match(s);
     } catch (const Error& e) {
       throw Error(fmt::format("{}: {}: {}", src, at, e.what()));
     }
@@ -376,10 +412,11 @@ class InstallationReader {
       f.match_noise_measured = m == "measured";
     }
     if (n["att_match"]) {
-      const std::string m = r_.get_string(n, p, "att_match", "");
-      if (m != "point" && m != "mean")
-        r_.fail(n["att_match"], YamlReader::join(p, "att_match"), fmt::format("att_match '{}': one of point, mean", m));
-      f.att_match_mean = m == "mean";
+      try {
+        f.att_match = att_match_from_string(r_.get_string(n, p, "att_match", ""));
+      } catch (const Error& e) {
+        r_.fail(n["att_match"], YamlReader::join(p, "att_match"), e.what());
+      }
     }
     if (n["vibration_states"]) {
       try {
@@ -605,7 +642,7 @@ void emit_filter(YAML::Emitter& e, const FilterSettings& f) {
   e << YAML::Key << "model" << YAML::Value << f.model;
   if (f.denoise) e << YAML::Key << "denoise" << YAML::Value << to_string(*f.denoise);
   if (f.match_noise_measured) e << YAML::Key << "match_noise" << YAML::Value << "measured";
-  if (f.att_match_mean) e << YAML::Key << "att_match" << YAML::Value << "mean";
+  if (f.att_match != AttMatch::kPoint) e << YAML::Key << "att_match" << YAML::Value << to_string(f.att_match);
   if (f.vibration_states != VibrationStates::kOff)
     e << YAML::Key << "vibration_states" << YAML::Value << to_string(f.vibration_states);
   if (f.vibration_source != VibrationSource::kUnstated)

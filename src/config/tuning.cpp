@@ -56,7 +56,7 @@ Vec3 lever_rate_variance(const StationSpec& s, bool flexure_in_states) {
 /// per axis — what the meter measures beyond this is what the model lacks.
 /// Samples per attitude-match interval that the match averages (1: a point match).
 int att_mean_samples(const StationSpec& s) {
-  if (!s.filter.att_match_mean || !(s.filter.att_rate_hz > 0.0)) return 1;
+  if (s.filter.att_match != AttMatch::kMean || !(s.filter.att_rate_hz > 0.0)) return 1;
   const int n = std::max(1, static_cast<int>(std::lround(s.rate_hz / s.filter.att_rate_hz)));
   if (n > filter::AttitudeMatchMean::kMaxSamples)
     throw Error(
@@ -196,6 +196,7 @@ filter::FilterConfig filter_config(const StationSpec& s, const MinsSpec& mins, p
   // (for 8 Hz, ξ = 0.1 at 20 Hz their spectrum at zero frequency is 0.16 of white samples of the
   // same variance), so as white R the slow states' σ comes out too large (docs/results.md).
   check_vibration_states(s);
+  check_att_match(s);
   StationSpec s_r = s;  // the station as R sees it
   if (s.filter.vibration_states == VibrationStates::kOn) {
     const VibrationMode& m = s.vibration.angular.front();
@@ -294,7 +295,9 @@ pipeline::AlignerConfig aligner_config(const StationSpec& s, const MinsSpec& min
   a.health_hold_s = f.health_hold_s;
   a.filter = filter_config(s, mins, m.model, m.flex, f.att_rate_hz > 0.0 ? f.att_rate_hz : 20.0);
   a.match_noise_from_data = f.match_noise_measured;
-  a.att_match_mean = f.att_match_mean;
+  a.att_match_mean = f.att_match == AttMatch::kMean;
+  // auto: a vibration folded about att_rate_hz is matched at every MINS solution instead
+  if (f.att_match == AttMatch::kAuto) a.att_rate_folded_hz = std::min(mins.rate_hz, s.rate_hz);
   // `measured`: the block starts as the rigid structure's token above (σ 0.01′, 1 s) and becomes
   // the data's mode once the meter has seen it (Aligner)
   a.vibration_mode_from_data = f.vibration_states == VibrationStates::kMeasured;

@@ -107,6 +107,9 @@ void AlignerConfig::validate() const {
   if (denoise == DenoiseMode::kAuto) denoise_auto.validate();
   check_positive(vel_update_hz, "vel_update_hz", true);
   check_positive(att_update_hz, "att_update_hz", true);
+  check_positive(att_rate_folded_hz, "att_rate_folded_hz", true);
+  if (att_rate_folded_hz > 0.0 && att_match_mean)
+    throw Error("aligner config: att_rate_folded_hz chooses a point match's rate, not att_match_mean's");
   check_positive(propagation_step_s, "propagation_step_s", true);
   check_positive(output_rate_hz, "output_rate_hz", true);
   check_positive(imu_rate_hz, "imu_rate_hz", true);
@@ -192,6 +195,7 @@ struct Aligner::Impl {
   std::optional<VibrationMeter> vib;  // match_noise_from_data
   bool vib_in_p0 = false;             // its excess added to P0 since the last init
   bool warned_sparse_mode = false;
+  bool att_rate_chosen = false;          // AlignerConfig::att_rate_folded_hz: decided (once)
   std::array<bool, 3> mode_in_states{};  // vibration_mode_from_data: the axis's mode is in ζ_flex since the last init
   TimeNs next_mode_ns = 0;               // when the modes are read off the meter again
   Vec3 declared_vel_var_b = Vec3::Zero();  // the installation's in SIMU axes: diag(C_ab diag(v) C_abᵀ)
@@ -268,9 +272,10 @@ struct Aligner::Impl {
       vc.estimate_mode = cfg.vibration_mode_from_data;
       vc.estimate_rectification = cfg.vibration_is_sensor_output;
       vc.bandpass_modes = cfg.vibration_is_sensor_output;
-      if (cfg.att_match_mean && cfg.att_update_hz > 0.0)
+      if ((cfg.att_match_mean || choose_att_rate()) && cfg.att_update_hz > 0.0)
         vc.angle_mean_samples =
             std::clamp(static_cast<int>(std::lround(hz / cfg.att_update_hz)), 1, VibrationMeter::kMaxMean);
+      if (choose_att_rate()) vc.probe_corner_hz = 0.25 * cfg.att_update_hz;  // decide_att_rate
       vib.emplace(vc);
       declared_vel_var_b = cfg.q_ab_nominal.toRotationMatrix().cwiseAbs2() * cfg.declared_vel_vibration_var_a_mps2;
     }
@@ -279,6 +284,29 @@ struct Aligner::Impl {
       denoise::StreamingConfig sc = cfg.denoiser ? *cfg.denoiser : denoise::StreamingConfig::for_rate(hz);
       den.emplace(sc);
     }
+  }
+  /// The point match's rate is the data's to choose (AlignerConfig::att_rate_folded_hz).
+  bool choose_att_rate() const {
+    return cfg.match_noise_from_data && !cfg.att_match_mean && cfg.att_update_hz > 0.0 &&
+           cfg.att_rate_folded_hz > cfg.att_update_hz && model != StateModel::kV15;
+  }
+  /// Once the meter is ready: does the vibration fold about the match rate? (AlignerConfig)
+  void decide_att_rate() {
+    att_rate_chosen = true;
+    // above f_a/4 (the probe): what the match samples well or folds, not the flexure's tail
+    // above the meter's corner, which would dominate a small vibration's ratio
+    const double point = vib->probe_var_rad2().sum(), mean = vib->probe_mean_var_rad2().sum();
+    const double ratio = point > 0.0 ? mean / point : 1.0;
+    const double folds_below = 4.0 / (units::kPi * units::kPi);  // sinc²(½): a tone at the Nyquist frequency
+    const bool folds = ratio < folds_below;
+    if (folds) engine->set_att_update_hz(cfg.att_rate_folded_hz);
+    log(LogLevel::kInfo,
+        fmt::format("sensor {}: attitude match at {:g} Hz: the vibration above {:g} Hz ({:.3g} arcmin rms) {} "
+                    "(variance of a {:g} Hz interval's mean / of a sample {:.3f}, {} {:.3f})",
+                    cfg.sensor_id, folds ? cfg.att_rate_folded_hz : cfg.att_update_hz, 0.25 * cfg.att_update_hz,
+                    units::to_arcmin(std::sqrt(point)),
+                    folds ? "folds about the match rate" : "lies below the match rate's Nyquist frequency",
+                    cfg.att_update_hz, ratio, folds ? "<" : ">=", folds_below));
   }
   /// More than 1.5 sample intervals between two samples (2 * step would overflow for long steps).
   bool is_gap(TimeNs step) const { return step > nominal_dt_ns + nominal_dt_ns / 2; }
@@ -587,10 +615,13 @@ struct Aligner::Impl {
         // a match with the installation's R before the meter knows better would teach the filter
         // more than the data holds (measured: the gyro bias's RMS/σ 5 instead of 3 at 10 s)
         engine->hold_updates = !vib->ready();
+        if (vib->ready() && choose_att_rate() && !att_rate_chosen) decide_att_rate();
         if (vib->ready()) {
           // what the data shows beyond the installation's vibration, already in R
           const Vec3 att = (vib->angle_var_rad2() - cfg.declared_att_vibration_var_b_rad2).cwiseMax(0.0);
-          Vec3 att_r = (vib->angle_mean_var_rad2() - cfg.declared_att_mean_vibration_var_b_rad2).cwiseMax(0.0);
+          Vec3 att_r = ((cfg.att_match_mean ? vib->angle_mean_var_rad2() : vib->angle_var_rad2()) -
+                        cfg.declared_att_mean_vibration_var_b_rad2)
+                           .cwiseMax(0.0);
           if (cfg.vibration_mode_from_data) {
             // the mode each axis shows, as states (ζ_flex) instead of R, read again every 0.5 s
             // as the meter's mean grows

@@ -97,6 +97,9 @@ class EngineBase {
   /// states of that axis start afresh, stationary (a mode much shorter-lived than the time since
   /// the start is independent of what the filter knows). No-op for the other layouts.
   virtual void set_vibration_modes(const std::array<VibrationMode, 3>& modes, const std::array<bool, 3>& restart) = 0;
+  /// The attitude match's rate from now on (the next match on its grid after the last sample);
+  /// no-op for the layouts without a mounting state.
+  virtual void set_att_update_hz(double hz) = 0;
   void set_bridge_noise(const BridgeNoise& var_w, const BridgeNoise& var_a) {
     bridge_var_w_ = var_w;
     bridge_var_a_ = var_a;
@@ -172,6 +175,13 @@ class Engine final : public EngineBase {
         }
       }
       qc_const_ = Model::noise_cov_constant(process_);
+    }
+  }
+
+  void set_att_update_hz(double hz) override {
+    if constexpr (filter::kHasZeta<L>) {
+      att_period_ = period_ns(hz);
+      if (initialized) next_att_ = att_period_ ? next_multiple_after(prev_.stamp_ns, att_period_) : kNever;
     }
   }
 
@@ -559,7 +569,8 @@ class Engine final : public EngineBase {
   const Mat3 C_ab_nom_;           // mounting the filter linearises about (nominal, or the prior's)
   const Vec3 lever_arm_lin_a_m_;  // lever arm the velocity match uses (nominal, or the prior's)
   const Vec3 zeta_offset_b_rad_;  // ζ of C_ab_nom_ against C_ab_ref_
-  const TimeNs vel_period_, att_period_;
+  const TimeNs vel_period_;
+  TimeNs att_period_;
   Mat3 R_v_a_, R_att_b_;          // measurement noise in the MINS / SIMU axes
   Mat3 R_v_a_cfg_, R_att_b_cfg_;  // as configured (set_extra_match_noise adds to these)
   filter::GateConfig vel_gate_, att_gate_;

@@ -13,26 +13,35 @@ namespace tadds::pipeline {
 VibrationMeter::VibrationMeter(const Config& c) : cfg_(c) {
   if (!(c.fs_hz > 0.0) || !(c.corner_hz > 0.0 && c.corner_hz < 0.5 * c.fs_hz) || !(c.memory_s > 0.0) ||
       !(c.settle_s >= 0.0) || !(c.mode_memory_s > 0.0) || !(c.min_mean_s > 0.0) || c.angle_mean_samples < 1 ||
-      c.angle_mean_samples > kMaxMean || !(c.rectification_tau_s > 0.0))
+      c.angle_mean_samples > kMaxMean || !(c.rectification_tau_s > 0.0) ||
+      !(c.probe_corner_hz >= 0.0 && c.probe_corner_hz < 0.5 * c.fs_hz))
     throw Error(
         "vibration meter: need fs_hz > 0, 0 < corner_hz < fs/2, memory_s > 0, settle_s >= 0, mode_memory_s > 0, "
         "min_mean_s > 0, 1 <= angle_mean_samples <= " +
-        std::to_string(kMaxMean) + ", rectification_tau_s > 0 (got " + std::to_string(c.fs_hz) + ", " +
-        std::to_string(c.corner_hz) + ", " + std::to_string(c.memory_s) + ", " + std::to_string(c.settle_s) + ", " +
-        std::to_string(c.mode_memory_s) + ", " + std::to_string(c.min_mean_s) + ", " +
-        std::to_string(c.angle_mean_samples) + ", " + std::to_string(c.rectification_tau_s) + ")");
+        std::to_string(kMaxMean) + ", rectification_tau_s > 0, 0 <= probe_corner_hz < fs/2 (got " +
+        std::to_string(c.fs_hz) + ", " + std::to_string(c.corner_hz) + ", " + std::to_string(c.memory_s) + ", " +
+        std::to_string(c.settle_s) + ", " + std::to_string(c.mode_memory_s) + ", " + std::to_string(c.min_mean_s) +
+        ", " + std::to_string(c.angle_mean_samples) + ", " + std::to_string(c.rectification_tau_s) + ", " +
+        std::to_string(c.probe_corner_hz) + ")");
   dt_ = 1.0 / c.fs_hz;
-  const double k = std::tan(units::kPi * c.corner_hz / c.fs_hz);
-  n0_ = 1.0 / (1.0 + std::sqrt(2.0) * k + k * k);
-  a1_ = 2.0 * (k * k - 1.0) * n0_;
-  a2_ = (1.0 - std::sqrt(2.0) * k + k * k) * n0_;
+  hp_ = high_pass(c.corner_hz, c.fs_hz);
+  if (c.probe_corner_hz > 0.0) probe_hp_ = high_pass(c.probe_corner_hz, c.fs_hz);
   rect_a_ = std::exp(-dt_ / c.rectification_tau_s);
   rect_scale_ = (1.0 + rect_a_) / ((1.0 - rect_a_) * dt_);
   if (c.estimate_mode) n_lags_ = std::min(kMaxLag, static_cast<int>(std::ceil(c.fs_hz / c.corner_hz)) + 2);
 }
 
-double VibrationMeter::section(Section& f, double x) const {
-  const double y = n0_ * (x - 2.0 * f.x1 + f.x2) - a1_ * f.y1 - a2_ * f.y2;
+VibrationMeter::Biquad VibrationMeter::high_pass(double corner_hz, double fs_hz) {
+  const double k = std::tan(units::kPi * corner_hz / fs_hz);
+  Biquad q;
+  q.n0 = 1.0 / (1.0 + std::sqrt(2.0) * k + k * k);
+  q.a1 = 2.0 * (k * k - 1.0) * q.n0;
+  q.a2 = (1.0 - std::sqrt(2.0) * k + k * k) * q.n0;
+  return q;
+}
+
+double VibrationMeter::section(Section& f, const Biquad& q, double x) {
+  const double y = q.n0 * (x - 2.0 * f.x1 + f.x2) - q.a1 * f.y1 - q.a2 * f.y2;
   f.x2 = f.x1;
   f.x1 = x;
   f.y2 = f.y1;
@@ -40,9 +49,9 @@ double VibrationMeter::section(Section& f, double x) const {
   return y;
 }
 
-double VibrationMeter::step(Channel& c, double increment) const {
+double VibrationMeter::step(Channel& c, const Biquad& q, double increment) {
   c.sum += increment;
-  const double y = section(c.hp2, section(c.hp1, c.sum));
+  const double y = section(c.hp2, q, section(c.hp1, q, c.sum));
   if (std::abs(c.sum) > 1e3) {  // re-base: b0 + b1 + b2 = 0, a constant does not reach y
     c.hp1.x1 -= c.sum;
     c.hp1.x2 -= c.sum;
@@ -58,21 +67,32 @@ void VibrationMeter::push(const core::ImuIncrement& s) {
   // the mean of the samples since settling until the memory is full, then exponential
   const double alpha = settled ? std::max(1.0 / static_cast<double>(n_mean_), dt_ / cfg_.memory_s) : 0.0;
   const int n = cfg_.angle_mean_samples;
+  // the mean of the last n high-passed angles (a running sum, re-summed each lap)
+  const auto mean_of = [n](Mean& m, double y) {
+    m.sum += y - m.ring[m.at];
+    m.ring[m.at] = y;
+    if (++m.at == n) {
+      m.at = 0;
+      m.sum = 0.0;
+      for (int i = 0; i < n; ++i) m.sum += m.ring[i];
+    }
+    return m.sum / n;
+  };
   core::Vec3 angle, vel;
   for (int a = 0; a < 3; ++a) {
-    const double ya = angle[a] = step(ch_[a], s.dtheta_b_rad[a]);
-    const double yv = vel[a] = step(ch_[3 + a], s.dv_b_mps[a]);
-    if (n > 1) {  // the mean of the last n high-passed angles (a running sum, re-summed each lap)
-      Mean& m = mean_[a];
-      m.sum += ya - m.ring[m.at];
-      m.ring[m.at] = ya;
-      if (++m.at == n) {
-        m.at = 0;
-        m.sum = 0.0;
-        for (int i = 0; i < n; ++i) m.sum += m.ring[i];
-      }
-      const double mean = m.sum / n;
+    const double ya = angle[a] = step(ch_[a], hp_, s.dtheta_b_rad[a]);
+    const double yv = vel[a] = step(ch_[3 + a], hp_, s.dv_b_mps[a]);
+    if (n > 1) {
+      const double mean = mean_of(mean_[a], ya);
       var_angle_mean_[a] += alpha * (mean * mean - var_angle_mean_[a]);
+    }
+    if (cfg_.probe_corner_hz > 0.0) {
+      const double yp = step(probe_[a], probe_hp_, s.dtheta_b_rad[a]);
+      var_probe_[a] += alpha * (yp * yp - var_probe_[a]);
+      if (n > 1) {
+        const double mean = mean_of(probe_mean_[a], yp);
+        var_probe_mean_[a] += alpha * (mean * mean - var_probe_mean_[a]);
+      }
     }
     if (n_lags_ > 0 && settled) {  // r(k) once K + 1 settled angles are in the ring
       Lags& l = lags_[a];
@@ -153,6 +173,10 @@ std::array<VibrationMeter::Mode, 3> VibrationMeter::angular_modes() const {
 void VibrationMeter::reset() {
   for (Channel& c : ch_) c = Channel{};
   for (Mean& m : mean_) m = Mean{};
+  for (Channel& c : probe_) c = Channel{};
+  for (Mean& m : probe_mean_) m = Mean{};
+  var_probe_.setZero();
+  var_probe_mean_.setZero();
   for (Lags& l : lags_) l = Lags{};
   n_acov_ = 0;
   var_angle_.setZero();

@@ -28,7 +28,7 @@ config::StationSpec station_of(const MonteCarloConfig& cfg, const VariantSpec& v
   st.filter.model = v.model;
   if (v.denoise) st.filter.denoise = v.denoise;
   if (v.match_noise_measured) st.filter.match_noise_measured = *v.match_noise_measured;
-  if (v.att_match_mean) st.filter.att_match_mean = *v.att_match_mean;
+  if (v.att_match) st.filter.att_match = *v.att_match;
   if (v.vibration_states) st.filter.vibration_states = *v.vibration_states;
   if (v.vibration_source) st.filter.vibration_source = *v.vibration_source;
   if (cfg.settings) cfg.settings(st.filter);
@@ -148,8 +148,8 @@ VariantSpec variant_spec(const std::string& name) {
       }
     } else if (key == "match_noise" && (value == "installation" || value == "measured")) {
       v.match_noise_measured = value == "measured";
-    } else if (key == "att_match" && (value == "point" || value == "mean")) {
-      v.att_match_mean = value == "mean";
+    } else if (key == "att_match" && (value == "point" || value == "mean" || value == "auto")) {
+      v.att_match = config::att_match_from_string(value);
     } else if (key == "vibration_states") {
       try {
         v.vibration_states = config::vibration_states_from_string(value);
@@ -171,7 +171,7 @@ VariantSpec variant_spec(const std::string& name) {
     } else {
       throw Error("variant '" + name +
                   "': after the model only +denoise=off|on|auto, "
-                  "+match_noise=installation|measured, +att_match=point|mean, +vibration_states=off|on|measured, "
+                  "+match_noise=installation|measured, +att_match=point|mean|auto, +vibration_states=off|on|measured, "
                   "+vibration_source=unstated|motion|sensor and +att_rate_hz=HZ are accepted");
     }
     at = next;

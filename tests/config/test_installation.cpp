@@ -129,15 +129,33 @@ TEST(Installation, MatchNoiseIsInstallationOrMeasured) {
             "test.yaml:11:27: stations[0].filter.match_noise: match_noise 'guessed': one of installation, measured");
 }
 
-TEST(Installation, AttitudeMatchIsPointOrMean) {
-  EXPECT_FALSE(parse_installation(kMinimal, "t.yaml").stations[0].filter.att_match_mean);
+TEST(Installation, AttitudeMatchIsPointMeanOrAuto) {
+  EXPECT_EQ(parse_installation(kMinimal, "t.yaml").stations[0].filter.att_match, AttMatch::kPoint);
   const Installation a = parse_installation(
       with("structure: {model: rigid}", "structure: {model: rigid}\n    filter: {att_match: mean}"), "t.yaml");
-  EXPECT_TRUE(a.stations[0].filter.att_match_mean);
-  EXPECT_TRUE(parse_installation(installation_to_yaml(a), "t.yaml").stations[0].filter.att_match_mean);
+  EXPECT_EQ(a.stations[0].filter.att_match, AttMatch::kMean);
+  EXPECT_EQ(parse_installation(installation_to_yaml(a), "t.yaml").stations[0].filter.att_match, AttMatch::kMean);
   EXPECT_TRUE(config::aligner_config(a, 3).att_match_mean);
+  EXPECT_EQ(config::aligner_config(a, 3).att_rate_folded_hz, 0.0);
   EXPECT_EQ(error_of(with("{model: rigid}", "{model: rigid}\n    filter: {att_match: average}")),
-            "test.yaml:11:25: stations[0].filter.att_match: att_match 'average': one of point, mean");
+            "test.yaml:11:25: stations[0].filter.att_match: att_match 'average': one of point, mean, auto");
+  // auto: a point match whose rate the vibration meter chooses, up to the MINS rate
+  const Installation b = parse_installation(
+      with("structure: {model: rigid}",
+           "structure: {model: rigid}\n    filter: {att_match: auto, match_noise: measured, model: vatt30}"),
+      "t.yaml");
+  EXPECT_EQ(b.stations[0].filter.att_match, AttMatch::kAuto);
+  EXPECT_EQ(parse_installation(installation_to_yaml(b), "t.yaml").stations[0].filter.att_match, AttMatch::kAuto);
+  const pipeline::AlignerConfig ab = config::aligner_config(b, 3);
+  EXPECT_FALSE(ab.att_match_mean);
+  EXPECT_EQ(ab.att_rate_folded_hz, b.mins.rate_hz);
+  EXPECT_NE(error_of(with("{model: rigid}", "{model: rigid}\n    filter: {att_match: auto}"))
+                .find("stations[0] (sensor_id 3): filter.att_match: auto needs match_noise: measured"),
+            std::string::npos);
+  EXPECT_NE(error_of(with("{model: rigid}",
+                          "{model: rigid}\n    filter: {att_match: auto, match_noise: measured, model: vatt18}"))
+                .find("filter.att_match: auto needs a model with a flexure state (vatt, vatt24, vatt30), not vatt18"),
+            std::string::npos);
 }
 
 TEST(Installation, VibrationStatesAreOffOnOrMeasured) {

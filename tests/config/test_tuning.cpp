@@ -148,7 +148,7 @@ TEST(Tuning, TheIntervalMeanMatchGetsTheVarianceOfTheMeanOfEachMode) {
   // R_att's vibration part: per mode σ²/N² (N + 2 Σ_{j<N} (N − j) ρ(j/f_s)), N = f_s / f_att; the
   // meter's declared share is the mean's above its corner. φ(0) keeps the point variance.
   StationSpec s = default_station();
-  s.filter.att_match_mean = true;
+  s.filter.att_match = AttMatch::kMean;
   const filter::FilterConfig point = tune(StateModel::kVAtt21);
   const filter::FilterConfig mean = tune(StateModel::kVAtt21, FlexModel::kGaussMarkov, s);
   const int n = static_cast<int>(std::lround(s.rate_hz / s.filter.att_rate_hz));
@@ -170,7 +170,7 @@ TEST(Tuning, TheIntervalMeanMatchGetsTheVarianceOfTheMeanOfEachMode) {
   EXPECT_NE(tadds::test::error_of([&] { aligner_config(s, MinsSpec{}); }).find("att_rate_hz 0.5 = 400"),
             std::string::npos);
   s.filter.att_rate_hz = 20.0;
-  s.filter.att_match_mean = false;
+  s.filter.att_match = AttMatch::kPoint;
   const pipeline::AlignerConfig p = aligner_config(s, MinsSpec{});
   EXPECT_EQ(p.declared_att_mean_vibration_var_b_rad2, p.declared_att_vibration_var_b_rad2);
 }

@@ -207,6 +207,52 @@ TEST(VibrationMeter, TheMeanOfAMatchIntervalIsReadAtTheVarianceOfThatMean) {
   EXPECT_THROW(VibrationMeter{bad}, Error);
 }
 
+TEST(VibrationMeter, TheProbeSeesAboveItsOwnCornerOnly) {
+  // A flexure-like 3 Hz swing of 1′ and a 0.2′ tone at 8 or at 20 Hz: above the 2 Hz corner the
+  // swing dominates, above the 5 Hz probe the tone does, at its variance (through the probe's
+  // gain), and the mean of 10 samples keeps (sin(Nπf/f_s) / (N sin(πf/f_s)))² of it: 0.57 at
+  // 8 Hz, nothing at 20 Hz — what the attitude match's rate choice reads (the swing's share
+  // would make 20 Hz read 0.9 above the 2 Hz corner).
+  const double dt = 1.0 / kFs, swing = units::arcmin(1.0), tone = units::arcmin(0.2);
+  for (const double f : {8.0, 20.0}) {
+    VibrationMeter::Config cfg;
+    cfg.angle_mean_samples = 10;
+    cfg.probe_corner_hz = 5.0;
+    VibrationMeter m(cfg);
+    const auto angle = [&](double t) {
+      return swing * std::sin(2.0 * units::kPi * 3.0 * t) + tone * std::sin(2.0 * units::kPi * f * t);
+    };
+    for (int k = 0; k < static_cast<int>(20.0 * kFs); ++k) {
+      core::ImuIncrement inc;
+      inc.dt_s = dt;
+      inc.dtheta_b_rad.x() = angle((k + 1) * dt) - angle(k * dt);
+      m.push(inc);
+    }
+    ASSERT_TRUE(m.ready());
+    const double want = 0.5 * tone * tone * gain(f, 5.0) + 0.5 * swing * swing * gain(3.0, 5.0);
+    EXPECT_NEAR(m.probe_var_rad2().x(), want, 0.05 * want) << f;
+    EXPECT_GT(m.angle_var_rad2().x(), 3.0 * m.probe_var_rad2().x()) << f;  // the swing, above 2 Hz
+    const double x = units::kPi * f / kFs, keep = std::pow(std::sin(10.0 * x) / (10.0 * std::sin(x)), 2);
+    const double ratio = m.probe_mean_var_rad2().x() / m.probe_var_rad2().x();
+    EXPECT_NEAR(ratio, (0.5 * tone * tone * gain(f, 5.0) * keep + 0.5 * swing * swing * gain(3.0, 5.0) * 0.93) / want,
+                0.05)
+        << f;
+    EXPECT_EQ(m.probe_var_rad2().y(), 0.0);
+    const double above_corner = m.angle_mean_var_rad2().x() / m.angle_var_rad2().x();
+    if (f == 20.0) {  // folds at 20 Hz: the probe says so, the 2 Hz corner's ratio does not
+      EXPECT_LT(ratio, 4.0 / (units::kPi * units::kPi));
+      EXPECT_GT(above_corner, 0.8);
+    } else {
+      EXPECT_GT(ratio, 4.0 / (units::kPi * units::kPi));
+    }
+  }
+  VibrationMeter::Config none;
+  EXPECT_EQ(VibrationMeter(none).probe_var_rad2(), Vec3::Zero());
+  VibrationMeter::Config bad;
+  bad.probe_corner_hz = 100.0;
+  EXPECT_THROW(VibrationMeter{bad}, Error);
+}
+
 TEST(GaussMarkovVarianceAbove, TheMeanOfNSamplesAgreesWithItsAutocorrelationSum) {
   // Frequency domain (variance_above_mean, a corner far below the mode) against time domain:
   // Var(mean of N) = σ²/N² (N + 2 Σ_{j<N} (N − j) ρ(j/f_s)).

@@ -317,6 +317,40 @@ TEST(VibrationStates, AResonanceOfTheOutputsIsTrackedAsPartOfTheAttitudeError) {
   EXPECT_LT(stats_at(cell.r, 1, Quantity::kPhi, end).rms.norm(), 0.5 * white_phi.rms.norm());
 }
 
+TEST(AttMatchAuto, EveryMinsSolutionWhereTheVibrationFoldsAboutTheMatchRateAndTheMatchRateWhereItIsSampled) {
+  // `att_match: auto` on the flexing wing (its flexure in the ζ_flex block, so no vibration
+  // states): band noise on the gyros at 16–24 Hz folds about the 20 Hz point match to near zero
+  // frequency, where it looks like the flexure — at 10× the point match's total ζ is 2× V&ATT's
+  // error and overconfident (the map: RMS/σ 1.07–1.53). The meter's mean-to-point variance ratio
+  // (a tone: sinc²(f/20 Hz)) is under sinc²(½), so auto matches on every MINS solution, where
+  // that band is sampled: its estimates are those of a point match at 100 Hz, consistent and
+  // twice as accurate. At 6.4–9.6 Hz (sampled at 20 Hz: ratio ≈ 0.57) it keeps the 20 Hz match.
+  const std::string v = "vatt30+match_noise=measured+vibration_source=sensor+att_match=";
+  const Cell folded =
+      run_cell(sensor_cell(true, 10.0, true, 2.0), {v + "auto", v + "point", v + "point+att_rate_hz=100"}, 30);
+  const Cell sampled = run_cell(sensor_cell(false, 10.0, true, 2.0), {v + "auto", v + "point"}, 4);
+  for (std::size_t i = 0; i < 30; ++i) {
+    const pipeline::AlignmentEstimate &a = folded.r.runs[0][i].final_estimate, &b = folded.r.runs[2][i].final_estimate;
+    EXPECT_EQ(a.stamp_ns, b.stamp_ns) << i;
+    EXPECT_NEAR((a.zeta_rad - b.zeta_rad).norm(), 0.0, 1e-12) << i;
+    EXPECT_NEAR((a.zeta_sigma_rad - b.zeta_sigma_rad).norm(), 0.0, 1e-12) << i;
+  }
+  for (std::size_t i = 0; i < 4; ++i) {
+    const pipeline::AlignmentEstimate &a = sampled.r.runs[0][i].final_estimate,
+                                      &b = sampled.r.runs[1][i].final_estimate;
+    EXPECT_NEAR((a.zeta_rad - b.zeta_rad).norm(), 0.0, 1e-12) << i;
+    EXPECT_NEAR((a.zeta_sigma_rad - b.zeta_sigma_rad).norm(), 0.0, 1e-12) << i;
+  }
+  const std::size_t at90 = index_at(folded.r, 0, 90.0);
+  const AxisStats autom = stats_at(folded.r, 0, Quantity::kZeta, at90),
+                  point = stats_at(folded.r, 1, Quantity::kZeta, at90);
+  EXPECT_LT(autom.rms.norm(), 0.7 * point.rms.norm());  // the map: 0.91′ against 1.78′
+  for (int a = 0; a < 3; ++a) {  // 30 runs: an RMS within about ±13 % (1σ); the map 0.78–1.03
+    EXPECT_GT(autom.rms[a] / autom.sigma[a], 0.7) << a;
+    EXPECT_LT(autom.rms[a] / autom.sigma[a], 1.4) << a;
+  }
+}
+
 TEST(VibrationAtTheOutputs, AFlatBandOnARigidMountStaysConsistentAtTwentyTimes) {
   // Band noise 6.4–9.6 Hz on all three gyros at 20× (4′ of angle each) and 3.2–4.8 Hz on the
   // accelerometers, with a 1° boresight: the tracked oscillation composes with the boresight next
@@ -414,7 +448,7 @@ TEST(VibrationStates, RefusedWhereTheBlockIsTheFlexureOrNoModeIsStated) {
   src.filter.vibration_source = config::VibrationSource::kSensor;
   refused(src, "vibration_source: sensor needs vibration_states");
   config::StationSpec m = st;
-  m.filter.att_match_mean = true;
+  m.filter.att_match = config::AttMatch::kMean;
   refused(m, "att_match: point");
 }
 

@@ -282,10 +282,11 @@ TEST(MonteCarlo, BadConfigurationIsAnError) {
   EXPECT_EQ(m.denoise, config::DenoiseSetting::kOn);
   EXPECT_EQ(m.match_noise_measured, true);
   EXPECT_THROW(variant_spec("vatt+match_noise=guessed"), Error);
-  EXPECT_FALSE(m.att_match_mean.has_value());
-  EXPECT_EQ(variant_spec("vatt+att_match=mean").att_match_mean, true);
-  EXPECT_EQ(variant_spec("vatt+att_match=point").att_match_mean, false);
-  EXPECT_NE(tadds::test::error_of([] { variant_spec("vatt+att_match=average"); }).find("+att_match=point|mean"),
+  EXPECT_FALSE(m.att_match.has_value());
+  EXPECT_EQ(variant_spec("vatt+att_match=mean").att_match, config::AttMatch::kMean);
+  EXPECT_EQ(variant_spec("vatt+att_match=point").att_match, config::AttMatch::kPoint);
+  EXPECT_EQ(variant_spec("vatt+att_match=auto").att_match, config::AttMatch::kAuto);
+  EXPECT_NE(tadds::test::error_of([] { variant_spec("vatt+att_match=average"); }).find("+att_match=point|mean|auto"),
             std::string::npos);
   // +att_rate_hz=HZ: the variant's own attitude-match rate, over the study's
   EXPECT_FALSE(m.att_rate_hz.has_value());

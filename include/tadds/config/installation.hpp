@@ -74,6 +74,15 @@ std::string to_string(DenoiseSetting d);
 /// "off" / "on" / "auto" (also "false" / "true"); throws tadds::Error naming the accepted words.
 DenoiseSetting denoise_setting_from_string(const std::string& s);
 
+/// The attitude match (`filter.att_match`): on the match interval's last sample (`point`), on the
+/// mean of its SIMU samples (`mean`), or `auto`: point, at att_rate_hz when the vibration the data
+/// shows lies below that rate's Nyquist frequency, else at every MINS solution (docs/filter.md,
+/// "Choosing the attitude match").
+enum class AttMatch { kPoint, kMean, kAuto };
+std::string to_string(AttMatch m);
+/// "point" / "mean" / "auto"; throws tadds::Error naming the accepted words.
+AttMatch att_match_from_string(const std::string& s);
+
 /// Written `off | on | measured` in files and on the command line.
 enum class VibrationStates { kOff, kOn, kMeasured };
 std::string to_string(VibrationStates v);
@@ -93,8 +102,9 @@ struct FilterSettings {
   std::string model = "vatt30";           ///< the most accurate consistent model (docs/results.md)
   std::optional<DenoiseSetting> denoise;  ///< wavelet denoising of the SIMU data; nullopt: the model's own choice
   /// `att_match: mean`: the attitude match compares the SIMU and MINS attitudes averaged over the
-  /// match interval (every SIMU sample of it) instead of at its last sample (`point`).
-  bool att_match_mean = false;
+  /// match interval (every SIMU sample of it) instead of at its last sample (`point`); `auto`
+  /// chooses the point match's rate from the data (AttMatch).
+  AttMatch att_match = AttMatch::kPoint;
   bool match_noise_measured = false;  ///< `match_noise: measured`: R follows the data's vibration (else `installation`)
   /// `vibration_states`: an angular vibration mode carried as states (the second-order ζ_flex block
   /// of vatt24/vatt30 as that resonance) instead of as attitude-match noise. `on`: the structure's
@@ -148,8 +158,15 @@ struct StationSpec {
 /// tadds::Error saying which is missing (no-op when off).
 void check_vibration_states(const StationSpec& s);
 
+/// filter.att_match: auto needs match_noise: measured (the vibration meter decides), a model with
+/// a flexure state (vatt, vatt24, vatt30: the 18-state model's R folds the flexure at one rate),
+/// vibration_states off and an attitude match (att_rate_hz > 0); throws tadds::Error saying which
+/// is missing (no-op otherwise).
+void check_att_match(const StationSpec& s);
+
 /// The checks the installation file's loader makes on a station's `filter` settings (ranges
-/// against the SIMU rate, then check_vibration_states), for a station put together in code;
+/// against the SIMU rate, then check_vibration_states and check_att_match), for a station put
+/// together in code;
 /// throws tadds::Error naming the key, its value and its range.
 void check_filter_settings(const StationSpec& s);
 

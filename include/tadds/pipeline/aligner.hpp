@@ -95,6 +95,15 @@ struct AlignerConfig {
   /// sample: a vibration at the match rate or its multiples averages out instead of aliasing to a
   /// bias, and R (`filter.att_meas_sigma_b_rad`, the meter) is the variance of that mean.
   bool att_match_mean = false;
+  /// With match_noise_from_data, a point match and a value > att_update_hz: the rate is chosen
+  /// once the vibration meter is ready, before the first update. The meter's variance of the mean
+  /// of a match interval's samples against that of a point sample, both above f_a/4 (its probe:
+  /// not the flexure's tail), is for a tone at f sinc²(f/f_a) (f_a = att_update_hz): at or above
+  /// sinc²(½) = 4/π² the vibration lies below f_a's Nyquist frequency and the samples see it as it
+  /// is (the match stays at att_update_hz); below, it folds about f_a towards zero frequency,
+  /// where white R cannot describe it (measured: RMS/σ up to 1.6 at 20 Hz), and the match runs at
+  /// this rate (every MINS solution) instead. Logged either way.
+  double att_rate_folded_hz = 0.0;
   /// With match_noise_from_data and a ζ_flex rate block (24, 30 states, a rigid structure): the
   /// angular resonance the meter finds on an axis (VibrationMeter::angular_modes, read again every
   /// 0.5 s) becomes that axis's ζ_flex block (Engine::set_vibration_modes) instead of R.

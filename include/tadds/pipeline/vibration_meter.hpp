@@ -14,7 +14,9 @@
 //   H(z) = n (1 − z⁻¹)² / (1 + a1 z⁻¹ + a2 z⁻²), K = tan(π f_c/fs), n = 1/(1 + √2 K + K²),
 //   a1 = 2 (K² − 1) n, a2 = (1 − √2 K + K²) n
 // has b0 + b1 + b2 = 0, so the running sums can be re-based at any time without a transient.
-// The pair passes 89 % of the power at 2 f_c, 50 % at 1.25 f_c.
+// The pair passes 89 % of the power at 2 f_c, 50 % at 1.25 f_c. With probe_corner_hz, a second
+// pair at that corner gives the same point and mean variances of the angle (the attitude match's
+// rate choice reads their ratio above f_a/4, where the flexure's tail no longer dominates).
 //
 // With estimate_mode, an exponential mean (mode_memory_s) also runs over the high-passed angle's
 // autocovariance r(k) at lags k = 0..K (K = f_s/f_c + 2, at most kMaxLag), and angular_modes()
@@ -76,6 +78,10 @@ class VibrationMeter {
     double mode_memory_s = 30.0;
     bool estimate_rectification = false;  ///< coning_psd_rad2ps() and sculling_psd_m2ps3()
     double rectification_tau_s = 1.0;     ///< of the low-pass that reads their level
+    /// The same point and mean variances of the angle through a second high-pass pair at this
+    /// corner (probe_var_rad2, probe_mean_var_rad2; 0: none): above a quarter of the match rate
+    /// they see only what a match could fold, not the flexure's tail above corner_hz.
+    double probe_corner_hz = 0.0;
   };
   static constexpr int kMaxMean = 256;
   static constexpr int kMaxLag = 256;
@@ -100,6 +106,10 @@ class VibrationMeter {
   /// angle's with 1).
   const core::Vec3& angle_mean_var_rad2() const { return cfg_.angle_mean_samples > 1 ? var_angle_mean_ : var_angle_; }
   const core::Vec3& vel_var_mps2() const { return var_vel_; }
+  /// Variance of the angle above probe_corner_hz [rad²], and of the mean of angle_mean_samples
+  /// of them (zero without a probe).
+  const core::Vec3& probe_var_rad2() const { return var_probe_; }
+  const core::Vec3& probe_mean_var_rad2() const { return cfg_.angle_mean_samples > 1 ? var_probe_mean_ : var_probe_; }
   /// Per SIMU axis (needs estimate_mode; all invalid before K lags of settled data).
   std::array<Mode, 3> angular_modes() const;
   /// The angle random walk the integration makes of the content above f_c, were it a disturbance
@@ -116,8 +126,12 @@ class VibrationMeter {
     double sum = 0.0;  // Σ increments, re-based
     Section hp1, hp2;
   };
-  double section(Section& f, double x) const;
-  double step(Channel& c, double increment) const;
+  struct Biquad {  // the header comment's n, a1, a2 of one corner
+    double n0 = 0.0, a1 = 0.0, a2 = 0.0;
+  };
+  static Biquad high_pass(double corner_hz, double fs_hz);
+  static double section(Section& f, const Biquad& q, double x);
+  static double step(Channel& c, const Biquad& q, double increment);
 
   struct Mean {
     double ring[kMaxMean] = {};
@@ -136,8 +150,12 @@ class VibrationMeter {
   Lags lags_[3];
   int n_lags_ = 0;  // K
   std::uint64_t n_acov_ = 0;
-  double dt_ = 0.0, n0_ = 0.0, a1_ = 0.0, a2_ = 0.0;
+  double dt_ = 0.0;
+  Biquad hp_, probe_hp_;
   Channel ch_[6];
+  Channel probe_[3];
+  Mean probe_mean_[3];
+  core::Vec3 var_probe_ = core::Vec3::Zero(), var_probe_mean_ = core::Vec3::Zero();
   core::Vec3 var_angle_ = core::Vec3::Zero(), var_vel_ = core::Vec3::Zero(), var_angle_mean_ = core::Vec3::Zero();
   // rectification: the last high-passed angle and velocity, the low-passed products, their variance
   core::Vec3 prev_angle_ = core::Vec3::Zero(), prev_vel_ = core::Vec3::Zero();

@@ -35,8 +35,8 @@ struct VariantSpec {
   std::string name;                               ///< label in tables, files and plots: MODEL[+KEY=VALUE...]
   std::string model;                              ///< the filter model (config::model_choices())
   std::optional<config::DenoiseSetting> denoise;  ///< wavelet denoising (default: the model's own choice)
-  std::optional<bool> att_match_mean;        ///< attitude match on the interval's mean (default: the installation's)
-  std::optional<bool> match_noise_measured;  ///< match noise from the data (default: the installation's)
+  std::optional<config::AttMatch> att_match;      ///< point | mean | auto (default: the installation's)
+  std::optional<bool> match_noise_measured;       ///< match noise from the data (default: the installation's)
   std::optional<config::VibrationStates>
       vibration_states;  ///< a vibration mode as states (default: the installation's)
   std::optional<config::VibrationSource> vibration_source;  ///< what the vibration is (default: the installation's)
@@ -44,7 +44,7 @@ struct VariantSpec {
   std::optional<double> att_rate_hz;
 };
 /// "MODEL", then optionally "+denoise=off|on|auto", "+match_noise=installation|measured",
-/// "+att_match=point|mean", "+vibration_states=off|on|measured", "+vibration_source=..." and
+/// "+att_match=point|mean|auto", "+vibration_states=off|on|measured", "+vibration_source=..." and
 /// "+att_rate_hz=HZ" (the installation's filter.model, filter.denoise, filter.match_noise,
 /// filter.att_match, filter.vibration_states, filter.vibration_source and filter.att_rate_hz; the
 /// options --variant, --denoise, --match-noise, --att-match, ... and --att-rate of `tadds align`). Throws
