@@ -241,7 +241,6 @@ void check_att_match(const StationSpec& s) {
   if (model != pipeline::StateModel::kVAtt21 && model != pipeline::StateModel::kVAtt24 &&
       model != pipeline::StateModel::kVAtt30)
     no(fmt::format("a model with a flexure state (vatt, vatt24, vatt30), not {}", f.model));
-  if (f.vibration_states != VibrationStates::kOff) no("vibration_states: off (a mode in states sets its own rate)");
   if (!(f.att_rate_hz > 0.0)) no("an attitude match (att_rate_hz > 0)");
 }
 

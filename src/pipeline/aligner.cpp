@@ -615,7 +615,7 @@ struct Aligner::Impl {
         // a match with the installation's R before the meter knows better would teach the filter
         // more than the data holds (measured: the gyro bias's RMS/σ 5 instead of 3 at 10 s)
         engine->hold_updates = !vib->ready();
-        if (vib->ready() && choose_att_rate() && !att_rate_chosen) decide_att_rate();
+        if (!att_rate_chosen && vib->ready() && choose_att_rate()) decide_att_rate();
         if (vib->ready()) {
           // what the data shows beyond the installation's vibration, already in R
           const Vec3 att = (vib->angle_var_rad2() - cfg.declared_att_vibration_var_b_rad2).cwiseMax(0.0);

@@ -450,6 +450,8 @@ TEST(VibrationStates, RefusedWhereTheBlockIsTheFlexureOrNoModeIsStated) {
   config::StationSpec m = st;
   m.filter.att_match = config::AttMatch::kMean;
   refused(m, "att_match: point");
+  m.filter.att_match = config::AttMatch::kAuto;  // a mode in states wants every MINS solution, not a choice
+  refused(m, "att_match: point");
 }
 
 TEST(DenoiseRestore, TheMotionDenoisingRemovesIsGivenBackToTheReportedAttitude) {

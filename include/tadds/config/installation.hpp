@@ -77,7 +77,7 @@ DenoiseSetting denoise_setting_from_string(const std::string& s);
 /// The attitude match (`filter.att_match`): on the match interval's last sample (`point`), on the
 /// mean of its SIMU samples (`mean`), or `auto`: point, at att_rate_hz when the vibration the data
 /// shows lies below that rate's Nyquist frequency, else at every MINS solution (docs/filter.md,
-/// "Choosing the attitude match").
+/// "Choosing the match rate from the data").
 enum class AttMatch { kPoint, kMean, kAuto };
 std::string to_string(AttMatch m);
 /// "point" / "mean" / "auto"; throws tadds::Error naming the accepted words.
@@ -159,9 +159,9 @@ struct StationSpec {
 void check_vibration_states(const StationSpec& s);
 
 /// filter.att_match: auto needs match_noise: measured (the vibration meter decides), a model with
-/// a flexure state (vatt, vatt24, vatt30: the 18-state model's R folds the flexure at one rate),
-/// vibration_states off and an attitude match (att_rate_hz > 0); throws tadds::Error saying which
-/// is missing (no-op otherwise).
+/// a flexure state (vatt, vatt24, vatt30: the 18-state model's R folds the flexure at one rate)
+/// and an attitude match (att_rate_hz > 0); throws tadds::Error saying which is missing (no-op
+/// otherwise). vibration_states on or measured refuses it (check_vibration_states).
 void check_att_match(const StationSpec& s);
 
 /// The checks the installation file's loader makes on a station's `filter` settings (ranges
